@@ -1,0 +1,96 @@
+# swarm_library(NAME <top>_<sub> SOURCES ... [DEPS ...] [EXCEPTIONS])
+#   One folder, one library target swarm_<top>_<sub> with the ALIAS swarm::<top>::<sub>.
+#   Code in vm/, contracts/ and the consensus path builds with -fno-exceptions unless EXCEPTIONS is given
+#   (edges only: main, config parsing, networking).
+set(SWARM_WARNINGS -Wall -Wextra -Werror -Wno-missing-field-initializers)
+
+function(swarm_warnings target)
+    target_compile_options(${target} PRIVATE ${SWARM_WARNINGS})
+endfunction()
+
+function(swarm_library)
+    cmake_parse_arguments(ARG "EXCEPTIONS;INTERFACE" "NAME" "SOURCES;DEPS" ${ARGN})
+    string(REPLACE "_" ";" parts ${ARG_NAME})
+    list(GET parts 0 top)
+    list(SUBLIST parts 1 -1 rest)
+    string(JOIN "_" sub ${rest})
+    set(target swarm_${ARG_NAME})
+    if(ARG_INTERFACE)
+        add_library(${target} INTERFACE)
+        target_link_libraries(${target} INTERFACE ${ARG_DEPS})
+    else()
+        add_library(${target} STATIC ${ARG_SOURCES})
+        target_link_libraries(${target} PUBLIC ${ARG_DEPS})
+        swarm_warnings(${target})
+        if(NOT ARG_EXCEPTIONS)
+            target_compile_options(${target} PRIVATE -fno-exceptions)
+        endif()
+    endif()
+    add_library(swarm::${top}::${sub} ALIAS ${target})
+endfunction()
+
+# swarm_executable(NAME <binary> SOURCES ... DEPS ...): a thin main wiring libraries together.
+function(swarm_executable)
+    cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS" ${ARGN})
+    add_executable(${ARG_NAME} ${ARG_SOURCES})
+    target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS})
+    swarm_warnings(${ARG_NAME})
+endfunction()
+
+# swarm_test(NAME <name> SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
+#   A GoogleTest binary registered with CTest as one test.
+function(swarm_test)
+    cmake_parse_arguments(ARG "" "NAME;TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+    add_executable(${ARG_NAME} ${ARG_SOURCES})
+    target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock)
+    swarm_warnings(${ARG_NAME})
+    target_compile_definitions(${ARG_NAME} PRIVATE SWARM_FIXTURES_DIR="${SWARM_FIXTURES_DIR}"
+                                                   SWARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    add_test(NAME ${ARG_NAME} COMMAND ${ARG_NAME})
+    if(NOT ARG_TIMEOUT)
+        set(ARG_TIMEOUT 300)
+    endif()
+    set_tests_properties(${ARG_NAME} PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+    if(ARG_LABELS)
+        set_tests_properties(${ARG_NAME} PROPERTIES LABELS "${ARG_LABELS}")
+    endif()
+endfunction()
+
+if(SWARM_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
+# swarm_benchmark(NAME <name> SOURCES ... DEPS ...): a Google Benchmark (or plain bench) binary. Not run by CTest:
+# benchmarks report figures (README), they are not timed tests.
+function(swarm_benchmark)
+    cmake_parse_arguments(ARG "PLAIN" "NAME" "SOURCES;DEPS" ${ARGN})
+    if(NOT SWARM_BENCHMARKS)
+        return()
+    endif()
+    add_executable(${ARG_NAME} ${ARG_SOURCES})
+    if(ARG_PLAIN)
+        target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS})
+    else()
+        target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} benchmark::benchmark)
+    endif()
+    swarm_warnings(${ARG_NAME})
+    target_compile_definitions(${ARG_NAME} PRIVATE SWARM_FIXTURES_DIR="${SWARM_FIXTURES_DIR}"
+                                                   SWARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endfunction()
+
+# swarm_fuzzer(NAME <name> SOURCES ... DEPS ...): a libFuzzer target, built only with -DSWARM_FUZZ=ON and clang.
+function(swarm_fuzzer)
+    cmake_parse_arguments(ARG "" "NAME" "SOURCES;DEPS" ${ARGN})
+    if(NOT SWARM_FUZZ)
+        return()
+    endif()
+    add_executable(${ARG_NAME} ${ARG_SOURCES})
+    target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS})
+    target_compile_options(${ARG_NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
+    target_link_options(${ARG_NAME} PRIVATE -fsanitize=fuzzer,address,undefined)
+endfunction()
+if(SWARM_FUZZ)
+    # Coverage instrumentation for every library the fuzz targets link.
+    add_compile_options(-fsanitize=fuzzer-no-link,address,undefined)
+endif()

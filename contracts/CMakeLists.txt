@@ -1,0 +1,5 @@
+foreach(sub token task_tree baseline solidity)
+    if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+        add_subdirectory(${sub})
+    endif()
+endforeach()

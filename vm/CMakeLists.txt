@@ -1,0 +1,8 @@
+add_subdirectory(base)
+add_subdirectory(crypto)
+add_subdirectory(rlp)
+add_subdirectory(evm)
+add_subdirectory(precompiles)
+add_subdirectory(abi)
+add_subdirectory(fixed)
+add_subdirectory(native)

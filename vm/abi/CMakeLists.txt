@@ -1,0 +1,1 @@
+# vm/abi: see DESIGN.md

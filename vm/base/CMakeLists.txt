@@ -1,0 +1,3 @@
+swarm_library(NAME vm_base
+    SOURCES bytes.cpp uint256.cpp
+    DEPS tl::expected)

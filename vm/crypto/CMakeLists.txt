@@ -1,0 +1,1 @@
+# vm/crypto: see DESIGN.md

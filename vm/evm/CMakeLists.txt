@@ -1,0 +1,1 @@
+# vm/evm: see DESIGN.md

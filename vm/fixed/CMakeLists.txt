@@ -1,0 +1,1 @@
+# vm/fixed: see DESIGN.md

@@ -1,0 +1,1 @@
+# vm/native: see DESIGN.md

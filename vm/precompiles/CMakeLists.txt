@@ -1,0 +1,1 @@
+# vm/precompiles: see DESIGN.md

@@ -1,0 +1,1 @@
+# vm/rlp: see DESIGN.md
