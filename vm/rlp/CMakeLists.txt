@@ -1,1 +1,4 @@
-# vm/rlp: see DESIGN.md
+# vm/rlp: strict RLP encoding and zero-copy decoding (Yellow Paper appendix B).
+swarm_library(NAME vm_rlp
+    SOURCES rlp.cpp
+    DEPS swarm::vm::base)
