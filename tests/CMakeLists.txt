@@ -2,8 +2,8 @@
 set(SWARM_TEST_DIRS
     vm/base vm/crypto vm/rlp vm/evm vm/precompiles vm/abi vm/fixed vm/native
     contracts/token contracts/task_tree
-    chain/trie chain/types chain/state chain/execution chain/statetest chain/storage chain/consensus
-    chain/mempool chain/p2p chain/rpc chain/node chain/ledger
+    chain/trie chain/types chain/state chain/execution chain/statetest chain/block chain/storage
+    chain/consensus chain/blockchain chain/mempool chain/p2p chain/rpc chain/node chain/ledger
     simulator robots
     conformance solidity integration lint bench fuzz)
 foreach(sub ${SWARM_TEST_DIRS})
