@@ -5,6 +5,7 @@
 
 #include "vm/crypto/keccak.hpp"
 #include "vm/evm/vm.hpp"
+#include "vm/native/execute.hpp"
 #include "vm/precompiles/precompiles.hpp"
 #include "vm/rlp/rlp.hpp"
 
@@ -125,11 +126,19 @@ ExecResult ExecutionHost::call(const Message& msg) noexcept {
 
 ExecResult ExecutionHost::run_code(const Message& msg, bytes_view input) {
     if (vm::is_precompile(msg.code_address)) return vm::run_precompile(msg.code_address, input, msg.gas);
-    // Native contracts (vm/native) are dispatched here by code address, before EVM bytecode.
     const Account* acc = state_.find(msg.code_address);
     if (acc == nullptr || acc->code->empty()) return ExecResult{StatusCode::success, msg.gas, 0, {}, {}};
     // Keep the code alive for the whole frame, whatever happens to the account meanwhile.
     const std::shared_ptr<const bytes> code = acc->code;
+    // Native contracts live in state as 0xEF00 marker code (undeployable since EIP-3541), so which native
+    // contract sits where is covered by the state root and by replay.
+    if (natives_ != nullptr) {
+        if (const vm::native::NativeContract* native = natives_->find_by_code(*code)) {
+            vm::Message native_msg = msg;
+            native_msg.input = input;
+            return vm::native::execute_native(*native, *this, native_msg);
+        }
+    }
     return vm::execute(*this, msg, *code);
 }
 

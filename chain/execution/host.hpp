@@ -13,6 +13,7 @@
 #include "chain/state/state.hpp"
 #include "chain/types/log.hpp"
 #include "vm/evm/host.hpp"
+#include "vm/native/registry.hpp"
 
 namespace swarm::chain {
 
@@ -40,9 +41,11 @@ Address create2_address(const Address& sender, const Hash& salt, bytes_view init
 /// the sender's nonce already, as transition() does; nested creates bump it here.
 class ExecutionHost final : public vm::Host {
   public:
-    /// `state`, `tx_context` and `block_hashes` (may be null: every BLOCKHASH is zero) must outlive the host.
-    ExecutionHost(State& state, const vm::TxContext& tx_context, const BlockHashSource* block_hashes) noexcept
-        : state_(state), tx_context_(tx_context), block_hashes_(block_hashes) {}
+    /// `state`, `tx_context`, `block_hashes` (may be null: every BLOCKHASH is zero) and `natives` (may be null:
+    /// no native contracts, so marker code fails as the undefined opcode 0xEF) must outlive the host.
+    ExecutionHost(State& state, const vm::TxContext& tx_context, const BlockHashSource* block_hashes,
+                  const vm::native::NativeRegistry* natives = nullptr) noexcept
+        : state_(state), tx_context_(tx_context), block_hashes_(block_hashes), natives_(natives) {}
 
     bool account_exists(const Address& addr) const noexcept override;
     uint256 get_storage(const Address& addr, const uint256& key) const noexcept override;
@@ -75,6 +78,7 @@ class ExecutionHost final : public vm::Host {
     State& state_;
     const vm::TxContext& tx_context_;
     const BlockHashSource* block_hashes_;
+    const vm::native::NativeRegistry* natives_;
     std::vector<Log> logs_;
 };
 

@@ -199,7 +199,7 @@ Result<TransitionResult, TxValidationError> transition(State& state, const Block
     ctx.blob_base_fee = blob_fee_per_gas;
     ctx.blob_hashes = tx.blob_versioned_hashes;
 
-    ExecutionHost host(state, ctx, env.block_hashes);
+    ExecutionHost host(state, ctx, env.block_hashes, env.natives);
     vm::Message msg;
     msg.kind = tx.is_create() ? vm::CallKind::create : vm::CallKind::call;
     msg.depth = 0;

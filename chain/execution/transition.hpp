@@ -55,6 +55,8 @@ struct BlockEnv {
     uint256 chain_id{1};
     /// For BLOCKHASH; null means every BLOCKHASH is zero. Must outlive the call to transition().
     const BlockHashSource* block_hashes = nullptr;
+    /// Native contracts callable in this block; null means none. Must outlive the call to transition().
+    const vm::native::NativeRegistry* natives = nullptr;
 };
 
 /// EIP-4844 constants (Cancun).
