@@ -1,0 +1,5 @@
+# The protocol library robot controllers, nodes and the launcher link: frame codec, message structs and a blocking
+# POSIX-socket client. Kept free of the world and of Asio on purpose.
+swarm_library(NAME simulator_protocol
+    SOURCES codec.cpp client.cpp
+    DEPS swarm::vm::base)
