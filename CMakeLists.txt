@@ -32,6 +32,9 @@ set(SWARM_FIXTURES_DIR "${CMAKE_SOURCE_DIR}/../shared/fixtures" CACHE PATH "ethe
 find_package(OpenSSL REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SECP256K1 REQUIRED IMPORTED_TARGET libsecp256k1)
+# Debian ships cpp-httplib as a compiled library whose pkg-config Cflags (OpenSSL/zlib/brotli support) change
+# the class layouts, so every user takes them from this target.
+pkg_check_modules(SWARM_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(tl-expected REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(leveldb REQUIRED)

@@ -1,0 +1,82 @@
+#include "chain/rpc/server.hpp"
+
+#include <httplib.h>
+
+#include <exception>
+
+namespace swarm::chain::rpc {
+
+namespace {
+
+void add_cors(httplib::Response& res, const std::string& origin) {
+    if (origin.empty()) return;
+    res.set_header("Access-Control-Allow-Origin", origin);
+    res.set_header("Access-Control-Allow-Methods", "POST, OPTIONS");
+    res.set_header("Access-Control-Allow-Headers", "Content-Type");
+}
+
+}  // namespace
+
+RpcServer::RpcServer(const Dispatcher& dispatcher, RpcServerOptions options)
+    : dispatcher_(dispatcher), options_(std::move(options)) {}
+
+RpcServer::~RpcServer() {
+    stop();
+}
+
+Result<void> RpcServer::start() {
+    if (server_) return fail_msg("rpc server already running");
+    try {
+        auto server = std::make_unique<httplib::Server>();
+        server->set_payload_max_length(options_.max_body_bytes);
+        const std::string cors = options_.cors_origin;
+        server->Post("/", [this, cors](const httplib::Request& req, httplib::Response& res) {
+            add_cors(res, cors);
+            // JSON-RPC over HTTP: the body must be declared as JSON (geth answers 415 otherwise).
+            const std::string type = req.get_header_value("Content-Type");
+            if (type.rfind("application/json", 0) != 0) {
+                res.status = 415;
+                res.set_content("invalid content type, only application/json is supported", "text/plain");
+                return;
+            }
+            std::string body = dispatcher_.handle(req.body);
+            res.status = 200;
+            res.set_content(body, "application/json");
+        });
+        if (!cors.empty()) {
+            server->Options("/", [cors](const httplib::Request&, httplib::Response& res) {
+                add_cors(res, cors);
+                res.status = 204;
+            });
+        }
+        server->set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
+            res.status = 500;
+            res.set_content(R"({"jsonrpc":"2.0","id":null,"error":{"code":-32603,"message":"internal error"}})",
+                            "application/json");
+        });
+        int port = options_.port;
+        if (options_.port == 0) {
+            port = server->bind_to_any_port(options_.host.c_str());
+            if (port <= 0) return fail_msg("rpc: cannot bind " + options_.host + ":0");
+        } else if (!server->bind_to_port(options_.host.c_str(), options_.port)) {
+            return fail_msg("rpc: cannot bind " + options_.host + ":" + std::to_string(options_.port));
+        }
+        port_ = static_cast<uint16_t>(port);
+        server_ = std::move(server);
+        httplib::Server* raw = server_.get();
+        thread_ = std::thread([raw] { raw->listen_after_bind(); });
+        return {};
+    } catch (const std::exception& e) {
+        return fail_msg(std::string("rpc: ") + e.what());
+    }
+}
+
+void RpcServer::stop() noexcept {
+    if (!server_) return;
+    server_->stop();
+    if (thread_.joinable()) thread_.join();
+    server_.reset();
+    port_ = 0;
+}
+
+}  // namespace swarm::chain::rpc
