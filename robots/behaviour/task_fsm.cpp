@@ -1,0 +1,293 @@
+#include "robots/behaviour/task_fsm.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace swarm::robots {
+
+namespace {
+
+/// Outcomes of requests older than this many are no longer awaited (a client that never answers must not
+/// make the FSM grow without bound).
+constexpr size_t kMaxOutstanding = 64;
+
+/// Positions beyond this magnitude cannot be encoded in int64 micrometres with margin.
+constexpr double kMaxCoordinateM = 1e9;
+
+int64_t to_um(double m) noexcept {
+    return static_cast<int64_t>(std::llround(m * 1e6));
+}
+
+MotionCommand walk(MotionMode mode) noexcept {
+    return {mode, {}};
+}
+
+MotionCommand go_to(Point2 p) noexcept {
+    return {MotionMode::kGoTo, p};
+}
+
+}  // namespace
+
+std::string_view to_string(FsmState s) noexcept {
+    switch (s) {
+        case FsmState::kScout:
+            return "scout";
+        case FsmState::kLandmarkLocalization:
+            return "landmark_localization";
+        case FsmState::kFreeSpaceExploration:
+            return "free_space_exploration";
+        case FsmState::kReport:
+            return "report";
+    }
+    return "unknown";
+}
+
+TaskFsm::TaskFsm(const FsmConfig& config, uint64_t seed) : config_(config), rng_(seed), bandit_(config.bandit) {}
+
+void TaskFsm::enter(FsmState s) {
+    state_ = s;
+    transitioned_ = true;
+    target_landmark_.reset();
+    target_proposal_.reset();
+}
+
+FsmOutput TaskFsm::step(const FsmInput& in) {
+    FsmOutput out;
+    transitioned_ = false;
+    apply_outcomes(in, out);
+    switch (state_) {
+        case FsmState::kScout:
+            scout(out);
+            break;
+        case FsmState::kLandmarkLocalization:
+            localize(in, out);
+            break;
+        case FsmState::kFreeSpaceExploration:
+            explore(in, out);
+            break;
+        case FsmState::kReport:
+            report(out);
+            break;
+    }
+    out.state = state_;
+    out.task = task_;
+    ticks_in_state_ = transitioned_ ? 0 : ticks_in_state_ + 1;
+    ++tick_;
+    return out;
+}
+
+void TaskFsm::apply_outcomes(const FsmInput& in, FsmOutput& out) {
+    for (const ReportOutcome& o : in.outcomes) {
+        const auto it = outstanding_.find(o.request_id);
+        if (it == outstanding_.end()) continue;
+        if (o.status == ReportStatus::kIncluded) ledger_.record(o.report_id, it->second);
+        outstanding_.erase(it);
+        if (waiting_ && waiting_->request_id == o.request_id) waiting_outcome_ = o.status;
+    }
+    // Rewards after outcomes: a report's first Reward event can arrive in the same block as its inclusion.
+    for (const RewardEvent& r : in.rewards) {
+        const std::optional<Task> task = ledger_.task_of(r.report_id);
+        if (task && bandit_.observe_reward(*task, r.amount)) {
+            ++out.rewards_applied;
+        } else {
+            ++out.rewards_unattributed;
+        }
+    }
+}
+
+void TaskFsm::scout(FsmOutput& out) {
+    out.motion = walk(MotionMode::kRandomWalk);
+    if (ticks_in_state_ < config_.scout_ticks) return;
+    task_ = bandit_.choose(rng_);
+    enter(task_ == Task::kLandmark ? FsmState::kLandmarkLocalization : FsmState::kFreeSpaceExploration);
+}
+
+bool TaskFsm::landmark_known(Point2 p, std::span<const Point2> consensus) const {
+    const double c2 = config_.consensus_exclusion_radius_m * config_.consensus_exclusion_radius_m;
+    for (const Point2& g : consensus) {
+        if (distance_sq(p, g) <= c2) return true;
+    }
+    const double o2 = config_.own_report_exclusion_radius_m * config_.own_report_exclusion_radius_m;
+    for (const OwnReport& r : own_landmark_reports_) {
+        if (tick_ - r.tick <= config_.own_report_memory_ticks && distance_sq(p, r.position) <= o2) return true;
+    }
+    return false;
+}
+
+bool TaskFsm::far_from_landmarks(Point2 p, const FsmInput& in) const {
+    const double c2 = config_.free_space_clearance_m * config_.free_space_clearance_m;
+    for (const LandmarkView& l : in.landmarks) {
+        if (distance_sq(p, l.position) < c2) return false;
+    }
+    for (const Point2& g : in.consensus) {
+        if (distance_sq(p, g) < c2) return false;
+    }
+    for (const ProposalView& pr : in.proposals) {
+        if (pr.landmark && distance_sq(p, pr.centre) < c2) return false;
+    }
+    return true;
+}
+
+void TaskFsm::emit(Point2 position, Task chosen, uint32_t attempt, FsmOutput& out) {
+    ReportRequest r;
+    r.request_id = next_request_id_++;
+    r.x_um = to_um(position.x_m);
+    r.y_um = to_um(position.y_m);
+    r.chosen_task = chosen;
+    // Paper V-B: the malicious robot misclassifies landmarks as free space and free space as landmarks.
+    r.task = config_.misreport ? other(chosen) : chosen;
+    r.attempt = attempt;
+    if (outstanding_.size() >= kMaxOutstanding) outstanding_.erase(outstanding_.begin());
+    outstanding_.emplace(r.request_id, chosen);
+    waiting_ = r;
+    waiting_outcome_.reset();
+    out.report = r;
+    ++reports_sent_;
+}
+
+void TaskFsm::localize(const FsmInput& in, FsmOutput& out) {
+    if (ticks_in_state_ >= config_.task_timeout_ticks) {
+        out.motion = walk(MotionMode::kRandomWalk);
+        enter(FsmState::kScout);
+        return;
+    }
+    std::erase_if(own_landmark_reports_,
+                  [this](const OwnReport& r) { return tick_ - r.tick > config_.own_report_memory_ticks; });
+    const Point2 here = in.pose.position();
+
+    // 1. A landmark the robot itself can see (or was driving to and still has in its map).
+    const LandmarkView* target = nullptr;
+    if (target_landmark_) {
+        for (const LandmarkView& l : in.landmarks) {
+            if (l.id == *target_landmark_ && !landmark_known(l.position, in.consensus)) target = &l;
+        }
+    }
+    if (target == nullptr) {
+        double best = std::numeric_limits<double>::infinity();
+        for (const LandmarkView& l : in.landmarks) {
+            if (!l.visible || landmark_known(l.position, in.consensus)) continue;
+            const double d2 = distance_sq(here, l.position);
+            if (d2 < best) {
+                best = d2;
+                target = &l;
+            }
+        }
+    }
+    if (target != nullptr) {
+        target_landmark_ = target->id;
+        target_proposal_.reset();
+        const double d = distance(here, target->position);
+        const double sigma = std::hypot(in.position_sigma_m, target->sigma_m);
+        // Paper V-B: a rational robot gets inside the scrutable range, by its own estimate, before reporting.
+        const bool inside = d + config_.report_confidence_sigmas * sigma <= config_.scrutable_range_m;
+        if (target->visible && inside && target->observations >= config_.min_landmark_observations &&
+            std::abs(target->position.x_m) < kMaxCoordinateM && std::abs(target->position.y_m) < kMaxCoordinateM) {
+            own_landmark_reports_.push_back({target->position, tick_});
+            emit(target->position, Task::kLandmark, 0, out);
+            out.motion = walk(MotionMode::kRandomWalk);
+            enter(FsmState::kReport);
+            return;
+        }
+        out.motion = go_to(target->position);
+        return;
+    }
+    target_landmark_.reset();
+
+    // 2. The nearest open landmark proposal not yet visited (paper V-A: "navigates to proposed landmarks").
+    std::erase_if(visited_proposals_, [&in](uint64_t id) {
+        for (const ProposalView& p : in.proposals) {
+            if (p.id == id) return false;
+        }
+        return true;
+    });
+    const ProposalView* proposal = nullptr;
+    auto eligible = [&](const ProposalView& p) {
+        return p.landmark && !visited_proposals_.contains(p.id) && !landmark_known(p.centre, in.consensus);
+    };
+    if (target_proposal_) {
+        for (const ProposalView& p : in.proposals) {
+            if (p.id == *target_proposal_ && eligible(p)) proposal = &p;
+        }
+    }
+    if (proposal == nullptr) {
+        double best = std::numeric_limits<double>::infinity();
+        for (const ProposalView& p : in.proposals) {
+            if (!eligible(p)) continue;
+            const double d2 = distance_sq(here, p.centre);
+            if (d2 < best || (d2 == best && proposal != nullptr && p.id < proposal->id)) {
+                best = d2;
+                proposal = &p;
+            }
+        }
+    }
+    if (proposal != nullptr) {
+        if (distance(here, proposal->centre) <= config_.proposal_arrival_radius_m) {
+            // Arrived and saw nothing to localize: the proposal is not ours to confirm.
+            visited_proposals_.insert(proposal->id);
+            target_proposal_.reset();
+            out.motion = walk(MotionMode::kGrfAscent);
+            return;
+        }
+        target_proposal_ = proposal->id;
+        out.motion = go_to(proposal->centre);
+        return;
+    }
+    target_proposal_.reset();
+
+    // 3. Search for new landmarks where the navigation GRF is most uncertain.
+    out.motion = walk(MotionMode::kGrfAscent);
+}
+
+void TaskFsm::explore(const FsmInput& in, FsmOutput& out) {
+    if (ticks_in_state_ >= config_.task_timeout_ticks) {
+        out.motion = walk(MotionMode::kRandomWalk);
+        enter(FsmState::kScout);
+        return;
+    }
+    out.motion = walk(MotionMode::kGrfAscent);
+    const Point2 here = in.pose.position();
+    if (ticks_in_state_ < config_.free_space_walk_ticks || !far_from_landmarks(here, in)) return;
+    if (!(std::abs(here.x_m) < kMaxCoordinateM) || !(std::abs(here.y_m) < kMaxCoordinateM)) return;
+    emit(here, Task::kFreeSpace, 0, out);
+    out.motion = walk(MotionMode::kRandomWalk);
+    enter(FsmState::kReport);
+}
+
+void TaskFsm::report(FsmOutput& out) {
+    out.motion = walk(MotionMode::kRandomWalk);
+    if (!waiting_) {
+        enter(FsmState::kScout);
+        return;
+    }
+    std::optional<ReportStatus> outcome = waiting_outcome_;
+    if (!outcome && config_.report_timeout_ticks > 0 && ticks_in_state_ >= config_.report_timeout_ticks) {
+        // No answer in time: act as if dropped. The request stays outstanding, so a late inclusion is still
+        // attributed to its task.
+        outcome = ReportStatus::kDropped;
+    }
+    if (!outcome) return;
+    waiting_outcome_.reset();
+    if (*outcome == ReportStatus::kIncluded) {
+        waiting_.reset();
+        enter(FsmState::kScout);
+        return;
+    }
+    if (waiting_->attempt < config_.max_resubmits) {
+        // Resubmit the same observation as a new request; Report's timer restarts.
+        const ReportRequest previous = *waiting_;
+        ReportRequest r = previous;
+        r.request_id = next_request_id_++;
+        r.attempt = previous.attempt + 1;
+        if (outstanding_.size() >= kMaxOutstanding) outstanding_.erase(outstanding_.begin());
+        outstanding_.emplace(r.request_id, r.chosen_task);
+        waiting_ = r;
+        out.report = r;
+        ++reports_sent_;
+        enter(FsmState::kReport);
+        return;
+    }
+    waiting_.reset();
+    enter(FsmState::kScout);
+}
+
+}  // namespace swarm::robots

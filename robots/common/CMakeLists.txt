@@ -1,0 +1,2 @@
+swarm_library(NAME robots_common
+    SOURCES rng.cpp geometry.cpp)
