@@ -1,3 +1,7 @@
+# Only test targets live here.
+if(NOT SWARM_TESTS)
+    return()
+endif()
 # Solidity compatibility: contracts compiled by the pinned npm solc (package.json) are deployed and called
 # through signed transactions and the state transition. compile.js writes the artifacts into the build tree
 # at build time; the test reads them from there.

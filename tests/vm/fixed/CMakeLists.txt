@@ -12,7 +12,7 @@ swarm_test(NAME vm_fixed_test
             fixed_accumulator_test.cpp fixed_digest_test.cpp
     DEPS swarm::vm::fixed
     TIMEOUT 120)
-if(SWARM_HAVE_QUADMATH)
+if(SWARM_HAVE_QUADMATH AND TARGET vm_fixed_test)
     target_compile_definitions(vm_fixed_test PRIVATE SWARM_HAVE_QUADMATH=1)
     target_link_libraries(vm_fixed_test PRIVATE quadmath)
 endif()
