@@ -14,7 +14,7 @@ namespace swarm::vm {
 
 /// Immutable after analyze(); safe to share between threads for concurrent executions.
 class AnalyzedCode {
-public:
+  public:
     /// Bytes of zero padding after the code: a PUSH32 as the last byte reads only zeros and execution
     /// then runs into STOP (0x00), so the interpreter never checks the code end.
     static constexpr size_t kPadding = 64;
@@ -35,7 +35,7 @@ public:
     /// Scans `code` once. Never fails (any byte string is valid legacy EVM code).
     friend AnalyzedCode analyze(bytes_view code);
 
-private:
+  private:
     std::unique_ptr<uint8_t[]> padded_;
     size_t size_ = 0;
     std::vector<uint64_t> jumpdests_;  ///< bit i set when code[i] is a valid jump destination

@@ -65,8 +65,8 @@ uint64_t reciprocal_3by2(uint64_t d1, uint64_t d0) noexcept {
 
 /// Algorithm 5 of the same paper: (u2:u1:u0) / (d1:d0) with u2:u1 < d1:d0, given the 3-by-2 reciprocal v.
 /// Returns the one-limb quotient and writes the two-limb remainder.
-inline uint64_t div_3by2(uint64_t u2, uint64_t u1, uint64_t u0, uint64_t d1, uint64_t d0, uint64_t v,
-                         uint64_t& r1_out, uint64_t& r0_out) noexcept {
+inline uint64_t div_3by2(uint64_t u2, uint64_t u1, uint64_t u0, uint64_t d1, uint64_t d0, uint64_t v, uint64_t& r1_out,
+                         uint64_t& r0_out) noexcept {
     const Uint128 qv = umul(v, u2);
     u128 q = (u128{qv.hi} << 64 | qv.lo) + (u128{u2} << 64 | u1);
     uint64_t q1 = static_cast<uint64_t>(q >> 64);
@@ -117,10 +117,9 @@ inline uint64_t add_limbs(uint64_t* u, const uint64_t* v, int len) noexcept {
 /// divisor v has N limbs; u is normalised in place (u[m] is the extra top limb) and ends holding the
 /// normalised remainder in u[0..N).
 template <int N>
-void knuth_normalized(uint64_t* u, int m, const uint64_t* v, uint64_t* q) noexcept {
+void knuth_normalized(uint64_t* u, int m, const uint64_t* v, uint64_t reciprocal, uint64_t* q) noexcept {
     const uint64_t d1 = v[N - 1];
     const uint64_t d0 = v[N - 2];
-    const uint64_t reciprocal = reciprocal_3by2(d1, d0);
     for (int j = m - N; j >= 0; --j) {
         const uint64_t u2 = u[j + N];
         const uint64_t u1 = u[j + N - 1];
@@ -158,6 +157,56 @@ void knuth_normalized(uint64_t* u, int m, const uint64_t* v, uint64_t* q) noexce
     }
 }
 
+/// A divisor of 2 to 4 limbs shifted so its top bit is set (Knuth D1), with its 3-by-2 reciprocal.
+struct NormalizedDivisor {
+    uint64_t v[4]{};
+    int n = 0;
+    int shift = 0;
+    uint64_t reciprocal = 0;
+};
+
+NormalizedDivisor normalize_divisor(const uint64_t* v_in, int n) noexcept {
+    NormalizedDivisor d;
+    d.n = n;
+    d.shift = std::countl_zero(v_in[n - 1]);
+    const int s = d.shift;
+    if (s == 0) {
+        for (int i = 0; i < n; ++i) d.v[i] = v_in[i];
+    } else {
+        for (int i = n - 1; i > 0; --i) d.v[i] = (v_in[i] << s) | (v_in[i - 1] >> (64 - s));
+        d.v[0] = v_in[0] << s;
+    }
+    d.reciprocal = reciprocal_3by2(d.v[n - 1], d.v[n - 2]);
+    return d;
+}
+
+/// u has m limbs (m <= 8, m >= d.n); writes m - d.n + 1 quotient limbs to q and d.n remainder limbs to r.
+void divrem_normalized(const uint64_t* u_in, int m, const NormalizedDivisor& d, uint64_t* q, uint64_t* r) noexcept {
+    const int s = d.shift;
+    uint64_t u[9]{};
+    if (s == 0) {
+        for (int i = 0; i < m; ++i) u[i] = u_in[i];
+        u[m] = 0;
+    } else {
+        u[m] = u_in[m - 1] >> (64 - s);
+        for (int i = m - 1; i > 0; --i) u[i] = (u_in[i] << s) | (u_in[i - 1] >> (64 - s));
+        u[0] = u_in[0] << s;
+    }
+    switch (d.n) {
+        case 2:
+            knuth_normalized<2>(u, m, d.v, d.reciprocal, q);
+            break;
+        case 3:
+            knuth_normalized<3>(u, m, d.v, d.reciprocal, q);
+            break;
+        default:
+            knuth_normalized<4>(u, m, d.v, d.reciprocal, q);
+            break;
+    }
+    // Knuth D8: un-normalise the remainder.
+    for (int i = 0; i < d.n; ++i) r[i] = s == 0 ? u[i] : (u[i] >> s) | (u[i + 1] << (64 - s));
+}
+
 /// u has m limbs (m <= 8), v has n limbs (1 <= n <= 4, v[n-1] != 0), m >= n; writes m - n + 1 quotient
 /// limbs to q and n remainder limbs to r. Limbs are least significant first.
 void divrem_limbs(const uint64_t* u_in, int m, const uint64_t* v_in, int n, uint64_t* q, uint64_t* r) noexcept {
@@ -168,28 +217,7 @@ void divrem_limbs(const uint64_t* u_in, int m, const uint64_t* v_in, int n, uint
         r[0] = rem;
         return;
     }
-    // Normalise so the divisor's top bit is set (Knuth D1).
-    const int s = std::countl_zero(v_in[n - 1]);
-    uint64_t v[4]{};
-    uint64_t u[9]{};
-    if (s == 0) {
-        for (int i = 0; i < n; ++i) v[i] = v_in[i];
-        for (int i = 0; i < m; ++i) u[i] = u_in[i];
-        u[m] = 0;
-    } else {
-        for (int i = n - 1; i > 0; --i) v[i] = (v_in[i] << s) | (v_in[i - 1] >> (64 - s));
-        v[0] = v_in[0] << s;
-        u[m] = u_in[m - 1] >> (64 - s);
-        for (int i = m - 1; i > 0; --i) u[i] = (u_in[i] << s) | (u_in[i - 1] >> (64 - s));
-        u[0] = u_in[0] << s;
-    }
-    switch (n) {
-        case 2: knuth_normalized<2>(u, m, v, q); break;
-        case 3: knuth_normalized<3>(u, m, v, q); break;
-        default: knuth_normalized<4>(u, m, v, q); break;
-    }
-    // Knuth D8: un-normalise the remainder.
-    for (int i = 0; i < n; ++i) r[i] = s == 0 ? u[i] : (u[i] >> s) | (u[i + 1] << (64 - s));
+    divrem_normalized(u_in, m, normalize_divisor(v_in, n), q, r);
 }
 
 }  // namespace
@@ -200,6 +228,12 @@ DivResult divrem(const uint256& u, const uint256& d) noexcept {
     const int m = significant_limbs(u.w, 4);
     if (m < n) return {uint256{}, u};
     if (m == 1) return {uint256{u.w[0] / d.w[0]}, uint256{u.w[0] % d.w[0]}};
+    // Division by a power of two (compiled Solidity extracts packed fields that way) is a shift.
+    if (std::popcount(d.w[0]) + std::popcount(d.w[1]) + std::popcount(d.w[2]) + std::popcount(d.w[3]) == 1) {
+        const unsigned k = static_cast<unsigned>(64 * (n - 1) + std::countr_zero(d.w[n - 1]));
+        const uint256 mask = sub(d, uint256{1});
+        return {shr(u, uint256{k}), u & mask};
+    }
     DivResult res;
     divrem_limbs(u.w, m, d.w, n, res.quot.w, res.rem.w);
     return res;

@@ -1,8 +1,8 @@
 #pragma once
-/// Division-based word arithmetic for the interpreter (internal to vm/evm): DIV, SDIV, MOD, SMOD, ADDMOD
-/// and MULMOD. Same results as the generic versions in vm/base/uint256.hpp, but the 128-by-64-bit steps
-/// use the CPU's divide instruction instead of a 128-bit library division, which is what makes
-/// division-heavy contracts fast.
+/// Word arithmetic for the interpreter (internal to vm/evm). Same results as vm/base/uint256.hpp, written
+/// for speed in the dispatch loop: add/sub/mul/compare/shift limb by limb in registers, and DIV, SDIV, MOD,
+/// SMOD, ADDMOD and MULMOD with hardware 128-by-64 division and Möller-Granlund reciprocals instead of a
+/// 128-bit library division per quotient digit.
 
 #include <bit>
 #include <cstdint>
@@ -15,9 +15,8 @@
 
 namespace swarm::vm::arith {
 
-// Add, subtract, multiply, compare and shift written limb by limb so GCC keeps every limb in a register
-// and uses add-with-carry chains (the generic loops over 128-bit temporaries in uint256.hpp compile to
-// stack traffic, several times slower in the dispatch loop).
+// The generic loops over 128-bit temporaries in uint256.hpp compile (GCC 12) to stack traffic, several
+// times slower in the dispatch loop; these keep every limb in a register and use add-with-carry chains.
 
 /// a + b + carry_in on one limb, returning the carry out.
 inline uint64_t add_carry(uint64_t a, uint64_t b, unsigned char carry_in, unsigned char& carry_out) noexcept {
@@ -129,7 +128,7 @@ inline uint256 mul(const uint256& a, const uint256& b) noexcept {
     return {r0, r1, r2, r3};
 }
 
-/// x << n for n < 256 given as limb shift k = n / 64 and bit shift s = n % 64; 0 for n >= 256.
+/// x << n; 0 for n >= 256 (EVM SHL with the shift as a full word).
 inline uint256 shl(const uint256& x, const uint256& n) noexcept {
     if (!n.fits64() || n.w[0] >= 256) return {};
     const unsigned s = static_cast<unsigned>(n.w[0] % 64);
@@ -139,10 +138,14 @@ inline uint256 shl(const uint256& x, const uint256& n) noexcept {
     const uint64_t t2 = (x.w[2] << s) | ((x.w[1] >> 1) >> (63 - s));
     const uint64_t t3 = (x.w[3] << s) | ((x.w[2] >> 1) >> (63 - s));
     switch (n.w[0] / 64) {
-        case 0: return {t0, t1, t2, t3};
-        case 1: return {0, t0, t1, t2};
-        case 2: return {0, 0, t0, t1};
-        default: return {0, 0, 0, t0};
+        case 0:
+            return {t0, t1, t2, t3};
+        case 1:
+            return {0, t0, t1, t2};
+        case 2:
+            return {0, 0, t0, t1};
+        default:
+            return {0, 0, 0, t0};
     }
 }
 
@@ -155,10 +158,14 @@ inline uint256 shr(const uint256& x, const uint256& n) noexcept {
     const uint64_t t2 = (x.w[2] >> s) | ((x.w[3] << 1) << (63 - s));
     const uint64_t t3 = x.w[3] >> s;
     switch (n.w[0] / 64) {
-        case 0: return {t0, t1, t2, t3};
-        case 1: return {t1, t2, t3, 0};
-        case 2: return {t2, t3, 0, 0};
-        default: return {t3, 0, 0, 0};
+        case 0:
+            return {t0, t1, t2, t3};
+        case 1:
+            return {t1, t2, t3, 0};
+        case 2:
+            return {t2, t3, 0, 0};
+        default:
+            return {t3, 0, 0, 0};
     }
 }
 

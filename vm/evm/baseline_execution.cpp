@@ -1,6 +1,7 @@
-// The baseline interpreter: one pass over the bytecode with threaded dispatch (computed goto), the stack
-// as a fixed array with a top pointer, and gas and stack requirements checked per instruction from
-// kInstructionTraits before the instruction runs.
+// The baseline interpreter: it runs the bytecode as is (analysis only pads it and marks JUMPDESTs), with
+// threaded dispatch (computed goto), the stack as a fixed array with a top pointer, and gas and stack
+// requirements checked per instruction from kInstructionTraits before the instruction runs.
+#include <cstdlib>
 #include <utility>
 
 #include "vm/evm/arithmetic.hpp"
@@ -34,7 +35,7 @@ template <int N>
 /// height is (top mod kAlignment) / 32: the loop checks the stack from the top pointer alone and keeps
 /// no bottom pointer in a register. Freed spaces are kept per thread for the next frame.
 class StackSpace {
-public:
+  public:
     static constexpr uintptr_t kAlignment = 65536;
     static_assert((kStackLimit + 1) * sizeof(uint256) <= kAlignment);
 
@@ -58,7 +59,7 @@ public:
     }
     uint256* bottom() const noexcept { return items_; }
 
-private:
+  private:
     /// Enough for the deepest common call chains; deeper frames allocate and free their own.
     struct Pool {
         static constexpr int kMaxKept = 16;
@@ -81,42 +82,66 @@ inline uintptr_t stack_bytes(const uint256* top) noexcept {
 
 /// Runs the frame to its end. `gas` is the frame's gas on entry and the gas left on return.
 StatusCode run(ExecutionState& st, uint256* const bottom, int64_t& gas_io) noexcept {
+    // clang-format off
 #define SWARM_EVM_U &&undefined
     static void* const kDispatch[256] = {
         /* 0x00 */ &&op_stop, &&op_add, &&op_mul, &&op_sub, &&op_div, &&op_sdiv, &&op_mod, &&op_smod,
-        /* 0x08 */ &&op_addmod, &&op_mulmod, &&op_exp, &&op_signextend, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0x08 */ &&op_addmod, &&op_mulmod, &&op_exp, &&op_signextend,
+        /* 0x0c */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
         /* 0x10 */ &&op_lt, &&op_gt, &&op_slt, &&op_sgt, &&op_eq, &&op_iszero, &&op_and, &&op_or,
         /* 0x18 */ &&op_xor, &&op_not, &&op_byte, &&op_shl, &&op_shr, &&op_sar, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0x20 */ &&op_keccak256, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0x28 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0x30 */ &&op_address, &&op_balance, &&op_origin, &&op_caller, &&op_callvalue, &&op_calldataload, &&op_calldatasize, &&op_calldatacopy,
-        /* 0x38 */ &&op_codesize, &&op_codecopy, &&op_gasprice, &&op_extcodesize, &&op_extcodecopy, &&op_returndatasize, &&op_returndatacopy, &&op_extcodehash,
-        /* 0x40 */ &&op_blockhash, &&op_coinbase, &&op_timestamp, &&op_number, &&op_prevrandao, &&op_gaslimit, &&op_chainid, &&op_selfbalance,
-        /* 0x48 */ &&op_basefee, &&op_blobhash, &&op_blobbasefee, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0x20 */ &&op_keccak256, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0x24 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0x28 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0x2c */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0x30 */ &&op_address, &&op_balance, &&op_origin, &&op_caller,
+        /* 0x34 */ &&op_callvalue, &&op_calldataload, &&op_calldatasize, &&op_calldatacopy,
+        /* 0x38 */ &&op_codesize, &&op_codecopy, &&op_gasprice, &&op_extcodesize,
+        /* 0x3c */ &&op_extcodecopy, &&op_returndatasize, &&op_returndatacopy, &&op_extcodehash,
+        /* 0x40 */ &&op_blockhash, &&op_coinbase, &&op_timestamp, &&op_number,
+        /* 0x44 */ &&op_prevrandao, &&op_gaslimit, &&op_chainid, &&op_selfbalance,
+        /* 0x48 */ &&op_basefee, &&op_blobhash, &&op_blobbasefee, SWARM_EVM_U,
+        /* 0x4c */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
         /* 0x50 */ &&op_pop, &&op_mload, &&op_mstore, &&op_mstore8, &&op_sload, &&op_sstore, &&op_jump, &&op_jumpi,
         /* 0x58 */ &&op_pc, &&op_msize, &&op_gas, &&op_jumpdest, &&op_tload, &&op_tstore, &&op_mcopy, &&op_push0,
         /* 0x60 */ &&op_push1, &&op_push2, &&op_push3, &&op_push4, &&op_push5, &&op_push6, &&op_push7, &&op_push8,
-        /* 0x68 */ &&op_push9, &&op_push10, &&op_push11, &&op_push12, &&op_push13, &&op_push14, &&op_push15, &&op_push16,
-        /* 0x70 */ &&op_push17, &&op_push18, &&op_push19, &&op_push20, &&op_push21, &&op_push22, &&op_push23, &&op_push24,
-        /* 0x78 */ &&op_push25, &&op_push26, &&op_push27, &&op_push28, &&op_push29, &&op_push30, &&op_push31, &&op_push32,
+        /* 0x68 */ &&op_push9, &&op_push10, &&op_push11, &&op_push12,
+        /* 0x6c */ &&op_push13, &&op_push14, &&op_push15, &&op_push16,
+        /* 0x70 */ &&op_push17, &&op_push18, &&op_push19, &&op_push20,
+        /* 0x74 */ &&op_push21, &&op_push22, &&op_push23, &&op_push24,
+        /* 0x78 */ &&op_push25, &&op_push26, &&op_push27, &&op_push28,
+        /* 0x7c */ &&op_push29, &&op_push30, &&op_push31, &&op_push32,
         /* 0x80 */ &&op_dup1, &&op_dup2, &&op_dup3, &&op_dup4, &&op_dup5, &&op_dup6, &&op_dup7, &&op_dup8,
         /* 0x88 */ &&op_dup9, &&op_dup10, &&op_dup11, &&op_dup12, &&op_dup13, &&op_dup14, &&op_dup15, &&op_dup16,
         /* 0x90 */ &&op_swap1, &&op_swap2, &&op_swap3, &&op_swap4, &&op_swap5, &&op_swap6, &&op_swap7, &&op_swap8,
-        /* 0x98 */ &&op_swap9, &&op_swap10, &&op_swap11, &&op_swap12, &&op_swap13, &&op_swap14, &&op_swap15, &&op_swap16,
+        /* 0x98 */ &&op_swap9, &&op_swap10, &&op_swap11, &&op_swap12,
+        /* 0x9c */ &&op_swap13, &&op_swap14, &&op_swap15, &&op_swap16,
         /* 0xa0 */ &&op_log0, &&op_log1, &&op_log2, &&op_log3, &&op_log4, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0xa8 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0xb0 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0xb8 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0xc0 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0xc8 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0xd0 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0xd8 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0xe0 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0xe8 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0xf0 */ &&op_create, &&op_call, &&op_callcode, &&op_return, &&op_delegatecall, &&op_create2, SWARM_EVM_U, SWARM_EVM_U,
-        /* 0xf8 */ SWARM_EVM_U, SWARM_EVM_U, &&op_staticcall, SWARM_EVM_U, SWARM_EVM_U, &&op_revert, &&op_invalid, &&op_selfdestruct,
+        /* 0xa8 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xac */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xb0 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xb4 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xb8 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xbc */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xc0 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xc4 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xc8 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xcc */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xd0 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xd4 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xd8 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xdc */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xe0 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xe4 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xe8 */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xec */ SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xf0 */ &&op_create, &&op_call, &&op_callcode, &&op_return,
+        /* 0xf4 */ &&op_delegatecall, &&op_create2, SWARM_EVM_U, SWARM_EVM_U,
+        /* 0xf8 */ SWARM_EVM_U, SWARM_EVM_U, &&op_staticcall, SWARM_EVM_U,
+        /* 0xfc */ SWARM_EVM_U, &&op_revert, &&op_invalid, &&op_selfdestruct,
     };
 #undef SWARM_EVM_U
+    // clang-format on
 
     const uint8_t* const code = st.code.padded_code();
     const uint8_t* pc = code;
@@ -127,37 +152,37 @@ StatusCode run(ExecutionState& st, uint256* const bottom, int64_t& gas_io) noexc
 #define SWARM_EVM_DISPATCH() goto* kDispatch[*pc]
 
     // Stack overflow, then underflow, then base gas: the order evmone and geth check them in.
-#define SWARM_EVM_CHECK(OPCODE)                                                          \
-    do {                                                                                 \
-        constexpr InstructionTraits kTraits = kInstructionTraits[OPCODE];                \
-        if constexpr (kTraits.stack_change > 0) {                                        \
-            if (stack_bytes(top) == kStackLimit * sizeof(uint256)) [[unlikely]]         \
-                goto stack_overflow;                                                     \
-        }                                                                                \
-        if constexpr (kTraits.stack_req > 0) {                                           \
-            if (stack_bytes(top) < kTraits.stack_req * sizeof(uint256)) [[unlikely]]    \
-                goto stack_underflow;                                                    \
-        }                                                                                \
-        if constexpr (kTraits.base_gas > 0) {                                            \
-            if ((gas -= kTraits.base_gas) < 0) [[unlikely]]                              \
-                goto out_of_gas;                                                         \
-        }                                                                                \
+#define SWARM_EVM_CHECK(OPCODE)                                                      \
+    do {                                                                             \
+        constexpr InstructionTraits kTraits = kInstructionTraits[OPCODE];            \
+        if constexpr (kTraits.stack_change > 0) {                                    \
+            if (stack_bytes(top) == kStackLimit * sizeof(uint256)) [[unlikely]]      \
+                goto stack_overflow;                                                 \
+        }                                                                            \
+        if constexpr (kTraits.stack_req > 0) {                                       \
+            if (stack_bytes(top) < kTraits.stack_req * sizeof(uint256)) [[unlikely]] \
+                goto stack_underflow;                                                \
+        }                                                                            \
+        if constexpr (kTraits.base_gas > 0) {                                        \
+            if ((gas -= kTraits.base_gas) < 0) [[unlikely]]                          \
+                goto out_of_gas;                                                     \
+        }                                                                            \
     } while (false)
 
-#define SWARM_EVM_NEXT()    \
-    do {                    \
-        ++pc;               \
+#define SWARM_EVM_NEXT()      \
+    do {                      \
+        ++pc;                 \
         SWARM_EVM_DISPATCH(); \
     } while (false)
 
-#define SWARM_EVM_BINARY(OPCODE, EXPR)   \
-    SWARM_EVM_CHECK(OPCODE);             \
-    {                                    \
-        const uint256& a = top[0];       \
-        const uint256& b = top[-1];      \
-        top[-1] = (EXPR);                \
-    }                                    \
-    --top;                               \
+#define SWARM_EVM_BINARY(OPCODE, EXPR) \
+    SWARM_EVM_CHECK(OPCODE);           \
+    {                                  \
+        const uint256& a = top[0];     \
+        const uint256& b = top[-1];    \
+        top[-1] = (EXPR);              \
+    }                                  \
+    --top;                             \
     SWARM_EVM_NEXT()
 
 #define SWARM_EVM_UNARY(OPCODE, EXPR) \
@@ -174,17 +199,17 @@ StatusCode run(ExecutionState& st, uint256* const bottom, int64_t& gas_io) noexc
     ++top;                                 \
     SWARM_EVM_NEXT()
 
-#define SWARM_EVM_OUT_OF_LINE(OPCODE, CALL)                     \
-    SWARM_EVM_CHECK(OPCODE);                                    \
-    {                                                           \
-        const OpResult r = (CALL);                              \
-        gas = r.gas_left;                                       \
-        if (r.status != StatusCode::success) [[unlikely]] {     \
-            status = r.status;                                  \
-            goto done;                                          \
-        }                                                       \
-    }                                                           \
-    top += kInstructionTraits[OPCODE].stack_change;             \
+#define SWARM_EVM_OUT_OF_LINE(OPCODE, CALL)                 \
+    SWARM_EVM_CHECK(OPCODE);                                \
+    {                                                       \
+        const OpResult r = (CALL);                          \
+        gas = r.gas_left;                                   \
+        if (r.status != StatusCode::success) [[unlikely]] { \
+            status = r.status;                              \
+            goto done;                                      \
+        }                                                   \
+    }                                                       \
+    top += kInstructionTraits[OPCODE].stack_change;         \
     SWARM_EVM_NEXT()
 
 #define SWARM_EVM_PUSH(N)                           \
@@ -194,10 +219,10 @@ StatusCode run(ExecutionState& st, uint256* const bottom, int64_t& gas_io) noexc
     pc += N + 1;                                    \
     SWARM_EVM_DISPATCH();
 
-#define SWARM_EVM_DUP(N)                           \
-    op_dup##N : SWARM_EVM_CHECK(OP_DUP1 + N - 1);  \
-    top[1] = top[1 - N];                           \
-    ++top;                                         \
+#define SWARM_EVM_DUP(N)                          \
+    op_dup##N : SWARM_EVM_CHECK(OP_DUP1 + N - 1); \
+    top[1] = top[1 - N];                          \
+    ++top;                                        \
     SWARM_EVM_NEXT();
 
 #define SWARM_EVM_SWAP(N)                           \
@@ -205,8 +230,7 @@ StatusCode run(ExecutionState& st, uint256* const bottom, int64_t& gas_io) noexc
     std::swap(top[0], top[-N]);                     \
     SWARM_EVM_NEXT();
 
-#define SWARM_EVM_LOG(N) \
-    op_log##N : SWARM_EVM_OUT_OF_LINE(OP_LOG0 + N, op_log(st, top, gas, N));
+#define SWARM_EVM_LOG(N) op_log##N : SWARM_EVM_OUT_OF_LINE(OP_LOG0 + N, op_log(st, top, gas, N));
 
     SWARM_EVM_DISPATCH();
 

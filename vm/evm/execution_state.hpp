@@ -14,7 +14,7 @@ namespace swarm::vm {
 
 /// EVM memory: byte-addressed, zero-initialised, grown in 32-byte words. Owns its buffer.
 class Memory {
-public:
+  public:
     /// Memory is never allowed past 4 GiB: the expansion gas for that is ~3.6e13, beyond any gas limit,
     /// and keeping offsets below 2^32 lets offset + size be computed in 64 bits without overflow.
     static constexpr uint64_t kMaxSize = uint64_t{1} << 32;
@@ -44,7 +44,7 @@ public:
         return true;
     }
 
-private:
+  private:
     static constexpr size_t kInitialCapacity = 4096;
     uint8_t* data_ = nullptr;
     size_t size_ = 0;
@@ -57,7 +57,7 @@ struct ExecutionState {
     const Message& msg;
     const AnalyzedCode& code;
     Memory memory;
-    bytes return_data;     ///< output of the last nested call or create (EIP-211)
+    bytes return_data;  ///< output of the last nested call or create (EIP-211)
     int64_t gas_refund = 0;
     size_t output_offset = 0;  ///< RETURN/REVERT data region in memory
     size_t output_size = 0;

@@ -183,26 +183,26 @@ inline constexpr int kStackLimit = 1024;
 inline constexpr int kCallDepthLimit = 1024;
 
 namespace gas {
-inline constexpr int64_t kWarmStorageReadCost = 100;    ///< EIP-2929 WARM_STORAGE_READ_COST
-inline constexpr int64_t kColdSloadCost = 2100;         ///< EIP-2929 COLD_SLOAD_COST
-inline constexpr int64_t kColdAccountAccessCost = 2600; ///< EIP-2929 COLD_ACCOUNT_ACCESS_COST
+inline constexpr int64_t kWarmStorageReadCost = 100;     ///< EIP-2929 WARM_STORAGE_READ_COST
+inline constexpr int64_t kColdSloadCost = 2100;          ///< EIP-2929 COLD_SLOAD_COST
+inline constexpr int64_t kColdAccountAccessCost = 2600;  ///< EIP-2929 COLD_ACCOUNT_ACCESS_COST
 /// What a cold account access costs on top of the warm cost already charged as base gas.
 inline constexpr int64_t kAdditionalColdAccountAccessCost = kColdAccountAccessCost - kWarmStorageReadCost;
 /// What a cold SLOAD costs on top of the warm cost already charged as base gas.
 inline constexpr int64_t kAdditionalColdSloadCost = kColdSloadCost - kWarmStorageReadCost;
-inline constexpr int64_t kSstoreSetCost = 20000;                        ///< EIP-2200 SSTORE_SET_GAS
-inline constexpr int64_t kSstoreResetCost = 5000 - kColdSloadCost;      ///< EIP-2929: 2900
-inline constexpr int64_t kSstoreClearsRefund = 4800;                    ///< EIP-3529 SSTORE_CLEARS_SCHEDULE
-inline constexpr int64_t kSstoreSentry = 2300;                          ///< EIP-2200: SSTORE needs gas_left > 2300
+inline constexpr int64_t kSstoreSetCost = 20000;                    ///< EIP-2200 SSTORE_SET_GAS
+inline constexpr int64_t kSstoreResetCost = 5000 - kColdSloadCost;  ///< EIP-2929: 2900
+inline constexpr int64_t kSstoreClearsRefund = 4800;                ///< EIP-3529 SSTORE_CLEARS_SCHEDULE
+inline constexpr int64_t kSstoreSentry = 2300;                      ///< EIP-2200: SSTORE needs gas_left > 2300
 inline constexpr int64_t kCallValueCost = 9000;
 inline constexpr int64_t kCallStipend = 2300;
 inline constexpr int64_t kNewAccountCost = 25000;
 inline constexpr int64_t kCopyWordCost = 3;
 inline constexpr int64_t kKeccakWordCost = 6;
 inline constexpr int64_t kLogDataCost = 8;
-inline constexpr int64_t kExpByteCost = 50;     ///< EIP-160
-inline constexpr int64_t kInitcodeWordCost = 2; ///< EIP-3860
-inline constexpr int64_t kMaxInitcodeSize = 49152; ///< EIP-3860: 2 * 24576
+inline constexpr int64_t kExpByteCost = 50;         ///< EIP-160
+inline constexpr int64_t kInitcodeWordCost = 2;     ///< EIP-3860
+inline constexpr int64_t kMaxInitcodeSize = 49152;  ///< EIP-3860: 2 * 24576
 inline constexpr int64_t kMemoryWordCost = 3;
 inline constexpr int64_t kQuadCoeffDiv = 512;
 }  // namespace gas
@@ -291,10 +291,9 @@ constexpr std::array<InstructionTraits, 256> make_instruction_traits() noexcept 
     set(OP_PUSH0, "PUSH0", 2, 0, 1);
 
     constexpr const char* kPushNames[32] = {
-        "PUSH1",  "PUSH2",  "PUSH3",  "PUSH4",  "PUSH5",  "PUSH6",  "PUSH7",  "PUSH8",
-        "PUSH9",  "PUSH10", "PUSH11", "PUSH12", "PUSH13", "PUSH14", "PUSH15", "PUSH16",
-        "PUSH17", "PUSH18", "PUSH19", "PUSH20", "PUSH21", "PUSH22", "PUSH23", "PUSH24",
-        "PUSH25", "PUSH26", "PUSH27", "PUSH28", "PUSH29", "PUSH30", "PUSH31", "PUSH32"};
+        "PUSH1",  "PUSH2",  "PUSH3",  "PUSH4",  "PUSH5",  "PUSH6",  "PUSH7",  "PUSH8",  "PUSH9",  "PUSH10", "PUSH11",
+        "PUSH12", "PUSH13", "PUSH14", "PUSH15", "PUSH16", "PUSH17", "PUSH18", "PUSH19", "PUSH20", "PUSH21", "PUSH22",
+        "PUSH23", "PUSH24", "PUSH25", "PUSH26", "PUSH27", "PUSH28", "PUSH29", "PUSH30", "PUSH31", "PUSH32"};
     constexpr const char* kDupNames[16] = {"DUP1", "DUP2",  "DUP3",  "DUP4",  "DUP5",  "DUP6",  "DUP7",  "DUP8",
                                            "DUP9", "DUP10", "DUP11", "DUP12", "DUP13", "DUP14", "DUP15", "DUP16"};
     constexpr const char* kSwapNames[16] = {"SWAP1",  "SWAP2",  "SWAP3",  "SWAP4",  "SWAP5",  "SWAP6",
@@ -332,6 +331,8 @@ constexpr std::array<InstructionTraits, 256> make_instruction_traits() noexcept 
 inline constexpr std::array<InstructionTraits, 256> kInstructionTraits = detail::make_instruction_traits();
 
 /// True when `op` is an instruction of Cancun (INVALID 0xfe counts as defined).
-constexpr bool is_defined(uint8_t op) noexcept { return kInstructionTraits[op].name != nullptr; }
+constexpr bool is_defined(uint8_t op) noexcept {
+    return kInstructionTraits[op].name != nullptr;
+}
 
 }  // namespace swarm::vm

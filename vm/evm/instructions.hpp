@@ -58,7 +58,9 @@ inline uint256 to_word(const Address& a) noexcept {
     return load_word(buf);
 }
 
-inline uint256 to_word(const Hash& h) noexcept { return load_word(h.bytes.data()); }
+inline uint256 to_word(const Hash& h) noexcept {
+    return load_word(h.bytes.data());
+}
 
 inline Hash to_hash(const uint256& v) noexcept {
     Hash h;
@@ -71,7 +73,9 @@ constexpr int64_t memory_cost(uint64_t words) noexcept {
     return static_cast<int64_t>(gas::kMemoryWordCost * words + words * words / gas::kQuadCoeffDiv);
 }
 
-constexpr uint64_t num_words(uint64_t size) noexcept { return (size + 31) / 32; }
+constexpr uint64_t num_words(uint64_t size) noexcept {
+    return (size + 31) / 32;
+}
 
 /// Charges the expansion from the current memory size to `new_size` bytes (rounded up to words) and
 /// grows memory. Returns the gas left, negative when there is not enough (memory is then unchanged).

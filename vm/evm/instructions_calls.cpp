@@ -6,11 +6,17 @@ namespace swarm::vm {
 
 namespace {
 
-constexpr OpResult oog(int64_t gas_left) noexcept { return {StatusCode::out_of_gas, gas_left}; }
-constexpr OpResult ok(int64_t gas_left) noexcept { return {StatusCode::success, gas_left}; }
+constexpr OpResult oog(int64_t gas_left) noexcept {
+    return {StatusCode::out_of_gas, gas_left};
+}
+constexpr OpResult ok(int64_t gas_left) noexcept {
+    return {StatusCode::success, gas_left};
+}
 
 /// EIP-150: a frame can pass on at most all but one 64th of its gas.
-constexpr int64_t all_but_one_64th(int64_t gas) noexcept { return gas - gas / 64; }
+constexpr int64_t all_but_one_64th(int64_t gas) noexcept {
+    return gas - gas / 64;
+}
 
 enum class CallOp { call, callcode, delegatecall, staticcall };
 
@@ -47,8 +53,8 @@ OpResult call_impl(ExecutionState& st, uint256* top, int64_t gas_left) noexcept 
     Message msg;
     msg.depth = st.msg.depth + 1;
     msg.code_address = dst;
-    msg.input = in_size ? bytes_view{st.memory.data() + in_offset.w[0], static_cast<size_t>(in_size.w[0])}
-                        : bytes_view{};
+    msg.input =
+        in_size ? bytes_view{st.memory.data() + in_offset.w[0], static_cast<size_t>(in_size.w[0])} : bytes_view{};
     switch (Op) {
         case CallOp::call:
         case CallOp::staticcall:
@@ -73,8 +79,8 @@ OpResult call_impl(ExecutionState& st, uint256* top, int64_t gas_left) noexcept 
     msg.is_static = st.msg.is_static || Op == CallOp::staticcall;
 
     const int64_t limit = all_but_one_64th(gas_left);
-    msg.gas = gas_arg.fits64() && gas_arg.w[0] < static_cast<uint64_t>(limit) ? static_cast<int64_t>(gas_arg.w[0])
-                                                                              : limit;
+    msg.gas =
+        gas_arg.fits64() && gas_arg.w[0] < static_cast<uint64_t>(limit) ? static_cast<int64_t>(gas_arg.w[0]) : limit;
     if (has_value) {
         // The stipend is free for the caller: it is returned if the callee does not use it.
         msg.gas += gas::kCallStipend;
@@ -127,8 +133,8 @@ OpResult create_impl(ExecutionState& st, uint256* top, int64_t gas_left) noexcep
     msg.gas = all_but_one_64th(gas_left);
     msg.sender = st.msg.recipient;
     msg.value = endowment;
-    msg.input = init_size ? bytes_view{st.memory.data() + init_offset.w[0], static_cast<size_t>(init_size.w[0])}
-                          : bytes_view{};
+    msg.input =
+        init_size ? bytes_view{st.memory.data() + init_offset.w[0], static_cast<size_t>(init_size.w[0])} : bytes_view{};
     if constexpr (Kind == CallKind::create2) msg.create2_salt = to_hash(salt);
 
     ExecResult r = st.host.call(msg);

@@ -33,8 +33,12 @@ inline bool charge_account_access(ExecutionState& st, int64_t& gas_left, const A
     return true;
 }
 
-constexpr OpResult oog(int64_t gas_left) noexcept { return {StatusCode::out_of_gas, gas_left}; }
-constexpr OpResult ok(int64_t gas_left) noexcept { return {StatusCode::success, gas_left}; }
+constexpr OpResult oog(int64_t gas_left) noexcept {
+    return {StatusCode::out_of_gas, gas_left};
+}
+constexpr OpResult ok(int64_t gas_left) noexcept {
+    return {StatusCode::success, gas_left};
+}
 
 }  // namespace
 
@@ -43,8 +47,8 @@ OpResult op_keccak256(ExecutionState& st, uint256* top, int64_t gas_left) noexce
     const uint256 size = top[-1];
     if (!check_memory(st, gas_left, offset, size)) return oog(gas_left);
     if (!charge_copy(gas_left, size.w[0], gas::kKeccakWordCost)) return oog(gas_left);
-    const bytes_view data = size ? bytes_view{st.memory.data() + offset.w[0], static_cast<size_t>(size.w[0])}
-                                 : bytes_view{};
+    const bytes_view data =
+        size ? bytes_view{st.memory.data() + offset.w[0], static_cast<size_t>(size.w[0])} : bytes_view{};
     top[-1] = to_word(keccak256(data));
     return ok(gas_left);
 }
@@ -62,7 +66,8 @@ OpResult op_calldatacopy(ExecutionState& st, uint256* top, int64_t gas_left) noe
     const uint256 size = top[-2];
     if (!check_memory(st, gas_left, mem_offset, size)) return oog(gas_left);
     if (!charge_copy(gas_left, size.w[0])) return oog(gas_left);
-    if (size) copy_padded(st.memory.data() + mem_offset.w[0], static_cast<size_t>(size.w[0]), st.msg.input, data_offset);
+    if (size)
+        copy_padded(st.memory.data() + mem_offset.w[0], static_cast<size_t>(size.w[0]), st.msg.input, data_offset);
     return ok(gas_left);
 }
 
@@ -72,7 +77,8 @@ OpResult op_codecopy(ExecutionState& st, uint256* top, int64_t gas_left) noexcep
     const uint256 size = top[-2];
     if (!check_memory(st, gas_left, mem_offset, size)) return oog(gas_left);
     if (!charge_copy(gas_left, size.w[0])) return oog(gas_left);
-    if (size) copy_padded(st.memory.data() + mem_offset.w[0], static_cast<size_t>(size.w[0]), st.code.code(), code_offset);
+    if (size)
+        copy_padded(st.memory.data() + mem_offset.w[0], static_cast<size_t>(size.w[0]), st.code.code(), code_offset);
     return ok(gas_left);
 }
 
@@ -128,8 +134,8 @@ OpResult op_blockhash(ExecutionState& st, uint256* top, int64_t gas_left) noexce
     const uint256 number = top[0];
     // Only the 256 most recent complete blocks are available.
     const int64_t lower = current > 256 ? current - 256 : 0;
-    const bool in_window = number.fits64() && number.w[0] < static_cast<uint64_t>(current) &&
-                           number.w[0] >= static_cast<uint64_t>(lower);
+    const bool in_window =
+        number.fits64() && number.w[0] < static_cast<uint64_t>(current) && number.w[0] >= static_cast<uint64_t>(lower);
     top[0] = in_window ? to_word(st.host.get_block_hash(static_cast<int64_t>(number.w[0]))) : uint256{};
     return ok(gas_left);
 }
@@ -138,8 +144,8 @@ OpResult op_blobhash(ExecutionState& st, uint256* top, int64_t gas_left) noexcep
     const auto& hashes = st.host.get_tx_context().blob_hashes;
     const uint256 index = top[0];
     // EIP-4844: an index past the transaction's blob hashes gives zero.
-    top[0] = index.fits64() && index.w[0] < hashes.size() ? to_word(hashes[static_cast<size_t>(index.w[0])])
-                                                          : uint256{};
+    top[0] =
+        index.fits64() && index.w[0] < hashes.size() ? to_word(hashes[static_cast<size_t>(index.w[0])]) : uint256{};
     return ok(gas_left);
 }
 
@@ -162,8 +168,8 @@ OpResult op_log(ExecutionState& st, uint256* top, int64_t gas_left, int num_topi
     if ((gas_left -= static_cast<int64_t>(size.w[0]) * gas::kLogDataCost) < 0) return oog(gas_left);
     Hash topics[4];
     for (int i = 0; i < num_topics; ++i) topics[i] = to_hash(top[-2 - i]);
-    const bytes_view data = size ? bytes_view{st.memory.data() + offset.w[0], static_cast<size_t>(size.w[0])}
-                                 : bytes_view{};
+    const bytes_view data =
+        size ? bytes_view{st.memory.data() + offset.w[0], static_cast<size_t>(size.w[0])} : bytes_view{};
     st.host.emit_log(st.msg.recipient, data, std::span<const Hash>{topics, static_cast<size_t>(num_topics)});
     return ok(gas_left);
 }

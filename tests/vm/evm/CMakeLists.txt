@@ -2,7 +2,7 @@
 swarm_test(NAME vm_evm_test
     SOURCES evm_arithmetic_test.cpp evm_calls_test.cpp evm_env_test.cpp evm_flow_test.cpp evm_memory_test.cpp
             evm_storage_test.cpp evm_analysis_test.cpp evm_division_test.cpp
-    DEPS swarm::vm::evm)
+    DEPS swarm::vm::evm Threads::Threads)
 
 swarm_benchmark(NAME evm_bench
     SOURCES evm_bench.cpp

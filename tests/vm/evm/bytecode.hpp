@@ -42,7 +42,9 @@ struct Bytecode {
     operator bytes_view() const { return code; }  // NOLINT(google-explicit-constructor)
 };
 
-inline Bytecode bc(Opcode op) { return Bytecode{op}; }
+inline Bytecode bc(Opcode op) {
+    return Bytecode{op};
+}
 
 /// Raw bytes from hex (no 0x).
 inline Bytecode raw(std::string_view hex) {
@@ -64,17 +66,21 @@ inline Bytecode push(const uint256& v) {
     store_be(buf, v);
     return push_bytes(n == 0 ? bytes_view{buf + 31, 1} : bytes_view{buf + 32 - n, n});
 }
-inline Bytecode push(uint64_t v) { return push(uint256{v}); }
-inline Bytecode push(const Address& a) { return push_bytes(a.view()); }
+inline Bytecode push(uint64_t v) {
+    return push(uint256{v});
+}
+inline Bytecode push(const Address& a) {
+    return push_bytes(a.view());
+}
 
 /// An operand: a value to push, or code that leaves one value on the stack.
 struct Operand {
     Bytecode code;
-    Operand(uint64_t v) : code(push(v)) {}                // NOLINT(google-explicit-constructor)
-    Operand(const uint256& v) : code(push(v)) {}          // NOLINT(google-explicit-constructor)
-    Operand(const Address& a) : code(push(a)) {}          // NOLINT(google-explicit-constructor)
-    Operand(const Bytecode& b) : code(b) {}               // NOLINT(google-explicit-constructor)
-    Operand(Opcode op) : code(op) {}                      // NOLINT(google-explicit-constructor)
+    Operand(uint64_t v) : code(push(v)) {}        // NOLINT(google-explicit-constructor)
+    Operand(const uint256& v) : code(push(v)) {}  // NOLINT(google-explicit-constructor)
+    Operand(const Address& a) : code(push(a)) {}  // NOLINT(google-explicit-constructor)
+    Operand(const Bytecode& b) : code(b) {}       // NOLINT(google-explicit-constructor)
+    Operand(Opcode op) : code(op) {}              // NOLINT(google-explicit-constructor)
 };
 
 /// `op` with operands pushed so that args[0] is on top.
@@ -84,24 +90,58 @@ inline Bytecode op(Opcode opcode, std::initializer_list<Operand> args = {}) {
     return r + opcode;
 }
 
-inline Bytecode add(Operand a, Operand b) { return op(OP_ADD, {a, b}); }
-inline Bytecode mstore(Operand offset, Operand value) { return op(OP_MSTORE, {offset, value}); }
-inline Bytecode mstore(Operand offset) { return offset.code + OP_MSTORE; }
-inline Bytecode mstore8(Operand offset, Operand value) { return op(OP_MSTORE8, {offset, value}); }
-inline Bytecode mload(Operand offset) { return op(OP_MLOAD, {offset}); }
-inline Bytecode sstore(Operand key, Operand value) { return op(OP_SSTORE, {key, value}); }
-inline Bytecode sload(Operand key) { return op(OP_SLOAD, {key}); }
-inline Bytecode tstore(Operand key, Operand value) { return op(OP_TSTORE, {key, value}); }
-inline Bytecode tload(Operand key) { return op(OP_TLOAD, {key}); }
-inline Bytecode calldataload(Operand offset) { return op(OP_CALLDATALOAD, {offset}); }
-inline Bytecode jump(Operand dest) { return op(OP_JUMP, {dest}); }
-inline Bytecode jumpi(Operand dest, Operand cond) { return op(OP_JUMPI, {dest, cond}); }
-inline Bytecode ret(Operand offset, Operand size) { return op(OP_RETURN, {offset, size}); }
-inline Bytecode revert(Operand offset, Operand size) { return op(OP_REVERT, {offset, size}); }
+inline Bytecode add(Operand a, Operand b) {
+    return op(OP_ADD, {a, b});
+}
+inline Bytecode mstore(Operand offset, Operand value) {
+    return op(OP_MSTORE, {offset, value});
+}
+inline Bytecode mstore(Operand offset) {
+    return offset.code + OP_MSTORE;
+}
+inline Bytecode mstore8(Operand offset, Operand value) {
+    return op(OP_MSTORE8, {offset, value});
+}
+inline Bytecode mload(Operand offset) {
+    return op(OP_MLOAD, {offset});
+}
+inline Bytecode sstore(Operand key, Operand value) {
+    return op(OP_SSTORE, {key, value});
+}
+inline Bytecode sload(Operand key) {
+    return op(OP_SLOAD, {key});
+}
+inline Bytecode tstore(Operand key, Operand value) {
+    return op(OP_TSTORE, {key, value});
+}
+inline Bytecode tload(Operand key) {
+    return op(OP_TLOAD, {key});
+}
+inline Bytecode calldataload(Operand offset) {
+    return op(OP_CALLDATALOAD, {offset});
+}
+inline Bytecode jump(Operand dest) {
+    return op(OP_JUMP, {dest});
+}
+inline Bytecode jumpi(Operand dest, Operand cond) {
+    return op(OP_JUMPI, {dest, cond});
+}
+inline Bytecode ret(Operand offset, Operand size) {
+    return op(OP_RETURN, {offset, size});
+}
+inline Bytecode revert(Operand offset, Operand size) {
+    return op(OP_REVERT, {offset, size});
+}
 /// Stores the stack top at memory 0 and returns that word.
-inline Bytecode ret_top() { return mstore(0) + ret(0, 32); }
-inline Bytecode keccak256(Operand offset, Operand size) { return op(OP_KECCAK256, {offset, size}); }
-inline Bytecode selfdestruct(Operand beneficiary) { return op(OP_SELFDESTRUCT, {beneficiary}); }
+inline Bytecode ret_top() {
+    return mstore(0) + ret(0, 32);
+}
+inline Bytecode keccak256(Operand offset, Operand size) {
+    return op(OP_KECCAK256, {offset, size});
+}
+inline Bytecode selfdestruct(Operand beneficiary) {
+    return op(OP_SELFDESTRUCT, {beneficiary});
+}
 
 /// A call-family instruction with its seven (or six) operands.
 struct CallBuilder {
@@ -114,9 +154,18 @@ struct CallBuilder {
     Operand out_offset_{0};
     Operand out_size_{0};
 
-    CallBuilder& gas(Operand g) { gas_ = std::move(g); return *this; }
-    CallBuilder& address(Operand a) { address_ = std::move(a); return *this; }
-    CallBuilder& value(Operand v) { value_ = std::move(v); return *this; }
+    CallBuilder& gas(Operand g) {
+        gas_ = std::move(g);
+        return *this;
+    }
+    CallBuilder& address(Operand a) {
+        address_ = std::move(a);
+        return *this;
+    }
+    CallBuilder& value(Operand v) {
+        value_ = std::move(v);
+        return *this;
+    }
     CallBuilder& input(Operand offset, Operand size) {
         in_offset_ = std::move(offset);
         in_size_ = std::move(size);
@@ -138,10 +187,14 @@ struct CallBuilder {
     friend Bytecode operator+(const CallBuilder& a, Opcode b) { return Bytecode(a) + b; }
 };
 
-inline CallBuilder call(Opcode opcode) { return CallBuilder{opcode}; }
+inline CallBuilder call(Opcode opcode) {
+    return CallBuilder{opcode};
+}
 
 /// CREATE/CREATE2 of memory[offset, offset + size) with `value` (and `salt` for CREATE2).
-inline Bytecode create(Operand value, Operand offset, Operand size) { return op(OP_CREATE, {value, offset, size}); }
+inline Bytecode create(Operand value, Operand offset, Operand size) {
+    return op(OP_CREATE, {value, offset, size});
+}
 inline Bytecode create2(Operand value, Operand offset, Operand size, Operand salt) {
     return op(OP_CREATE2, {value, offset, size, salt});
 }

@@ -6,7 +6,9 @@ namespace {
 
 const uint256 kMax = uint256::max();
 const uint256 kMin = uint256{1} << 255;  // -2^255 in two's complement
-uint256 neg(uint64_t v) { return -uint256{v}; }
+uint256 neg(uint64_t v) {
+    return -uint256{v};
+}
 
 struct OpCase {
     Opcode opcode;
@@ -14,7 +16,9 @@ struct OpCase {
     uint256 expected;
 };
 
-std::string case_name(const OpCase& c) { return kInstructionTraits[c.opcode].name; }
+std::string case_name(const OpCase& c) {
+    return kInstructionTraits[c.opcode].name;
+}
 
 class OpResultTest : public EvmTest, public ::testing::WithParamInterface<OpCase> {};
 
@@ -171,7 +175,7 @@ TEST_F(EvmTest, PushPastCodeEndReadsZeros) {
 TEST_F(EvmTest, DupAndSwapReachSixteenDeep) {
     Bytecode code;
     for (uint64_t i = 1; i <= 17; ++i) code += push(i);  // 17 on top, 1 at the bottom
-    execute(code + OP_DUP16 + ret_top());  // DUP16 copies the 16th item: 2
+    execute(code + OP_DUP16 + ret_top());                // DUP16 copies the 16th item: 2
     ASSERT_EQ(result.status, StatusCode::success);
     EXPECT_EQ(output_word(), 2);
     execute(code + OP_SWAP16 + ret_top());  // SWAP16 exchanges the top with the 17th item: 1

@@ -72,7 +72,8 @@ std::vector<BenchCase> load_cases(const std::filesystem::path& dir) {
             host.tx.timestamp = static_cast<int64_t>(hex_word(env.at("currentTimestamp").get<std::string>()).low64());
             host.tx.gas_limit = static_cast<int64_t>(hex_word(env.at("currentGasLimit").get<std::string>()).low64());
             host.tx.coinbase = *Address::from_hex(env.at("currentCoinbase").get<std::string>());
-            if (env.contains("currentBaseFee")) host.tx.base_fee = hex_word(env.at("currentBaseFee").get<std::string>());
+            if (env.contains("currentBaseFee"))
+                host.tx.base_fee = hex_word(env.at("currentBaseFee").get<std::string>());
 
             const auto& tx = t.at("transaction");
             const Address to = *Address::from_hex(tx.at("to").get<std::string>());

@@ -1,11 +1,30 @@
 // CALL, CALLCODE, DELEGATECALL, STATICCALL, CREATE, CREATE2, RETURNDATA* and SELFDESTRUCT.
+#include <pthread.h>
+
+#include <functional>
+
 #include "tests/vm/evm/evm_fixture.hpp"
 
 namespace swarm::vm::test {
 namespace {
 
+/// Runs `fn` on a thread with a 256 MiB stack and waits for it.
+void run_on_large_stack(const std::function<void()>& fn) {
+    pthread_attr_t attr;
+    ASSERT_EQ(pthread_attr_init(&attr), 0);
+    ASSERT_EQ(pthread_attr_setstacksize(&attr, size_t{256} << 20), 0);
+    pthread_t thread;
+    auto trampoline = [](void* arg) -> void* {
+        (*static_cast<const std::function<void()>*>(arg))();
+        return nullptr;
+    };
+    ASSERT_EQ(pthread_create(&thread, &attr, trampoline, const_cast<std::function<void()>*>(&fn)), 0);
+    ASSERT_EQ(pthread_join(thread, nullptr), 0);
+    pthread_attr_destroy(&attr);
+}
+
 class CallTest : public EvmTest {
-protected:
+  protected:
     const Address kTarget = make_address(0x7a49e7);
 
     void use_canned(StatusCode status, int64_t gas_left, bytes output = {}, int64_t refund = 0) {
@@ -102,11 +121,12 @@ TEST_F(CallTest, RecursionStopsAtTheDepthLimit) {
     // A contract that calls itself with all its gas and returns how deep the chain went: the TestHost
     // runs every frame, so this exercises 1025 real frames (depths 0..1024).
     // depth counter: each frame stores (callee's returned word + 1).
-    const Bytecode self =
-        call(OP_CALL).gas(bc(OP_GAS)).address(bc(OP_ADDRESS)).output(0, 32) + OP_POP + mload(0) + push(1) + OP_ADD +
-        ret_top();
+    const Bytecode self = call(OP_CALL).gas(bc(OP_GAS)).address(bc(OP_ADDRESS)).output(0, 32) + OP_POP + mload(0) +
+                          push(1) + OP_ADD + ret_top();
     host.accounts[kContract].code = self.code;
-    execute(1'000'000'000'000, self);
+    // 1025 nested interpreter and test-host frames on the native stack: run them on a thread with a
+    // stack large enough for sanitizer builds too.
+    run_on_large_stack([&] { execute(1'000'000'000'000, self); });
     ASSERT_EQ(result.status, StatusCode::success);
     // The frame at depth 1024 cannot call: it returns 0 + 1, so depth 0 returns 1025.
     EXPECT_EQ(output_word(), 1025);
@@ -135,7 +155,7 @@ TEST_F(CallTest, FailedCallPushesZeroAndKeepsRevertData) {
     host.warm_accounts.insert(kTarget);
     execute(call(OP_CALL).gas(1000).address(kTarget) + bc(OP_RETURNDATASIZE) + OP_ADD + ret_top());
     ASSERT_EQ(result.status, StatusCode::success);
-    EXPECT_EQ(output_word(), 3);  // 0 + RETURNDATASIZE
+    EXPECT_EQ(output_word(), 3);      // 0 + RETURNDATASIZE
     EXPECT_EQ(result.gas_refund, 0);  // a failed frame's refund is dropped
     EXPECT_EQ(gas_used(), 21 + 100 + 700 + 2 + 3 + 15);
 }
@@ -230,8 +250,8 @@ TEST_F(CallTest, CreateDeploysCodeThroughTheHost) {
     const Bytecode runtime = push(0x2a) + ret_top();
     const Bytecode init = deploy(runtime);
     host.accounts[kContract].balance = 1000;
-    execute(mstore_bytes(0, init.code) + create(7, 0, init.size()) + OP_DUP1 + OP_EXTCODESIZE + push(32) +
-            OP_MSTORE + mstore(0) + ret(0, 64));
+    execute(mstore_bytes(0, init.code) + create(7, 0, init.size()) + OP_DUP1 + OP_EXTCODESIZE + push(32) + OP_MSTORE +
+            mstore(0) + ret(0, 64));
     ASSERT_EQ(result.status, StatusCode::success);
     const Address created = to_address(load_be32(result.output.data()));
     EXPECT_FALSE(created.is_zero());

@@ -17,10 +17,17 @@ uint256 random_word(std::mt19937_64& rng, int limbs, int mode) {
         uint64_t x = rng();
         if (mode == 1) {
             switch (rng() % 4) {
-                case 0: x = ~uint64_t{0}; break;
-                case 1: x = 0; break;
-                case 2: x = uint64_t{1} << (rng() % 64); break;
-                default: break;
+                case 0:
+                    x = ~uint64_t{0};
+                    break;
+                case 1:
+                    x = 0;
+                    break;
+                case 2:
+                    x = uint64_t{1} << (rng() % 64);
+                    break;
+                default:
+                    break;
             }
         }
         v.w[i] = x;
@@ -55,10 +62,10 @@ TEST(DivisionTest, ModularArithmeticMatchesGeneric) {
         const uint256 a = random_word(rng, static_cast<int>(rng() % 5), mode);
         const uint256 b = random_word(rng, static_cast<int>(rng() % 5), mode);
         const uint256 m = random_word(rng, static_cast<int>(rng() % 5), mode);
-        ASSERT_EQ(arith::addmod(a, b, m), swarm::addmod(a, b, m)) << to_hex_quantity(a) << " " << to_hex_quantity(b) << " "
-                                                            << to_hex_quantity(m);
-        ASSERT_EQ(arith::mulmod(a, b, m), swarm::mulmod(a, b, m)) << to_hex_quantity(a) << " " << to_hex_quantity(b) << " "
-                                                            << to_hex_quantity(m);
+        ASSERT_EQ(arith::addmod(a, b, m), swarm::addmod(a, b, m))
+            << to_hex_quantity(a) << " " << to_hex_quantity(b) << " " << to_hex_quantity(m);
+        ASSERT_EQ(arith::mulmod(a, b, m), swarm::mulmod(a, b, m))
+            << to_hex_quantity(a) << " " << to_hex_quantity(b) << " " << to_hex_quantity(m);
     }
 }
 
@@ -100,6 +107,21 @@ TEST(DivisionTest, EdgeCases) {
     EXPECT_EQ(arith::mulmod(max, max, max), 0);
     EXPECT_EQ(arith::addmod(max, max, max), 0);
     EXPECT_EQ(arith::addmod(max, 1, 0), 0);
+}
+
+TEST(DivisionTest, PowersOfTwoDivideByShifting) {
+    std::mt19937_64 rng(99);
+    for (unsigned k = 0; k < 256; ++k) {
+        const uint256 d = uint256{1} << k;
+        for (int i = 0; i < 8; ++i) {
+            const uint256 u = random_word(rng, 1 + static_cast<int>(rng() % 4), i % 2);
+            const DivResult fast = arith::divrem(u, d);
+            ASSERT_EQ(fast.quot, u >> k) << k;
+            ASSERT_EQ(fast.rem, u - ((u >> k) << k)) << k;
+            ASSERT_EQ(arith::sdiv(u, d), swarm::sdiv(u, d)) << k;
+            ASSERT_EQ(arith::smod(u, d), swarm::smod(u, d)) << k;
+        }
+    }
 }
 
 TEST(DivisionTest, TopLimbsEqualToTheDivisors) {

@@ -29,14 +29,10 @@ TEST_F(EvmTest, BlockAndTransactionValues) {
     host.tx.base_fee = 9;
     host.tx.blob_base_fee = 11;
     const std::pair<Opcode, uint256> cases[] = {
-        {OP_GASPRICE, 7},
-        {OP_COINBASE, to_word(make_address(0xc014))},
-        {OP_NUMBER, 1234},
-        {OP_TIMESTAMP, 1700000000},
-        {OP_GASLIMIT, 30'000'000},
-        {OP_PREVRANDAO, word("0xabcdef")},
-        {OP_CHAINID, 1337},
-        {OP_BASEFEE, 9},
+        {OP_GASPRICE, 7},          {OP_COINBASE, to_word(make_address(0xc014))},
+        {OP_NUMBER, 1234},         {OP_TIMESTAMP, 1700000000},
+        {OP_GASLIMIT, 30'000'000}, {OP_PREVRANDAO, word("0xabcdef")},
+        {OP_CHAINID, 1337},        {OP_BASEFEE, 9},
         {OP_BLOBBASEFEE, 11},
     };
     for (const auto& [opcode, expected] : cases) {

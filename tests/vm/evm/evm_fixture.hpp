@@ -13,7 +13,9 @@
 
 namespace swarm::vm {
 
-inline void PrintTo(StatusCode s, std::ostream* os) { *os << to_string(s); }
+inline void PrintTo(StatusCode s, std::ostream* os) {
+    *os << to_string(s);
+}
 
 }  // namespace swarm::vm
 
@@ -26,7 +28,9 @@ inline Address make_address(uint64_t v) {
     return a;
 }
 
-inline uint256 word(std::string_view hex) { return *parse_uint256(hex); }
+inline uint256 word(std::string_view hex) {
+    return *parse_uint256(hex);
+}
 
 /// Sum of the base gas of every instruction of straight-line code (PUSH data skipped).
 inline int64_t static_gas(bytes_view code) {
@@ -39,7 +43,7 @@ inline int64_t static_gas(bytes_view code) {
 }
 
 class EvmTest : public ::testing::Test {
-protected:
+  protected:
     static constexpr int64_t kDefaultGas = 1'000'000;
     const Address kContract = make_address(0xc0de);
     const Address kSender = make_address(0x5e4d);

@@ -36,7 +36,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     host.accounts[self].code = test::copy_bytes(code);
     host.accounts[self].balance = 1'000'000;
     host.accounts[self].storage[1] = {7, 7};
-    host.accounts[other].code = (flags & 4) ? test::copy_bytes(code) : bytes{0x60, 0x01, 0x60, 0x00, 0x52, 0x60, 0x20, 0x60, 0x00, 0xf3};
+    host.accounts[other].code =
+        (flags & 4) ? test::copy_bytes(code) : bytes{0x60, 0x01, 0x60, 0x00, 0x52, 0x60, 0x20, 0x60, 0x00, 0xf3};
     host.accounts[other].balance = 5;
     host.tx.block_number = 300;
     host.tx.blob_hashes.resize(flags & 3);
@@ -51,7 +52,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     msg.value = (flags & 8) ? 3 : 0;
     msg.is_static = (flags & 16) != 0;
     msg.depth = (flags & 32) ? 1022 : 0;
-    msg.gas = (flags & 64) ? 30'000 : 300'000;
+    msg.gas = (flags & 64) ? 10'000 : 100'000;
 
     test::TestHost replay = host;
     const ExecResult r = execute(host, msg, code);

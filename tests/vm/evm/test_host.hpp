@@ -27,14 +27,16 @@ struct WordHasher {
 
 struct SlotKeyHasher {
     size_t operator()(const std::pair<Address, uint256>& k) const noexcept {
-        return FixedBytesHasher{}(k.first) ^ WordHasher{}(k.second);
+        return FixedBytesHasher{}(k.first) ^ WordHasher {}(k.second);
     }
 };
 
 using SlotKey = std::pair<Address, uint256>;
 
 /// An owning copy of `v` (safe for empty views with a null data pointer, which bytes{v} is not).
-inline bytes copy_bytes(bytes_view v) { return v.empty() ? bytes{} : bytes(v.data(), v.size()); }
+inline bytes copy_bytes(bytes_view v) {
+    return v.empty() ? bytes{} : bytes(v.data(), v.size());
+}
 
 struct StorageSlot {
     uint256 current;
@@ -62,7 +64,7 @@ struct RecordedCall {
 };
 
 class TestHost : public Host {
-public:
+  public:
     std::unordered_map<Address, TestAccount, FixedBytesHasher> accounts;
     std::unordered_set<Address, FixedBytesHasher> warm_accounts;
     std::unordered_map<SlotKey, uint256, SlotKeyHasher> transient;
@@ -218,7 +220,7 @@ public:
         transient[{addr, key}] = value;
     }
 
-private:
+  private:
     struct Snapshot {
         std::unordered_map<Address, TestAccount, FixedBytesHasher> accounts;
         std::unordered_set<Address, FixedBytesHasher> warm_accounts;
@@ -270,8 +272,7 @@ private:
         ExecResult fail;
         fail.status = StatusCode::address_collision;
         const auto existing = accounts.find(addr);
-        if (existing != accounts.end() && (existing->second.nonce != 0 || !existing->second.code.empty()))
-            return fail;
+        if (existing != accounts.end() && (existing->second.nonce != 0 || !existing->second.code.empty())) return fail;
 
         Snapshot snap = snapshot();
         TestAccount& acc = accounts[addr];
