@@ -39,8 +39,12 @@ bool in_range(Point p) noexcept {
 
 }  // namespace
 
-GrfClustering::GrfClustering(const GrfParams& params, uint32_t max_steps, int64_t tolerance_um)
-    : grf_(params), max_steps_(max_steps), tolerance_um_(tolerance_um > 0 ? tolerance_um : params.sigma_um) {
+GrfClustering::GrfClustering(const GrfParams& params, uint32_t max_steps, int64_t tolerance_um,
+                             uint32_t redescent_cap)
+    : grf_(params),
+      max_steps_(max_steps),
+      tolerance_um_(tolerance_um > 0 ? tolerance_um : params.sigma_um),
+      redescent_cap_(redescent_cap) {
     if (tolerance_um_ < 1) tolerance_um_ = 1;
 }
 
@@ -95,19 +99,53 @@ void GrfClustering::place_end(uint32_t id, Point end) {
     cell.insert(std::lower_bound(cell.begin(), cell.end(), id), id);
 }
 
-Result<uint32_t, MathError> GrfClustering::insert(Point p) {
+Result<uint32_t, MathError> GrfClustering::insert(Point p, Undo* undo) {
     const Result<uint32_t, MathError> id = grf_.insert(p);
     if (!id) return id;
     const int64_t radius = kTouchRadiusScales * grf_.params().sigma_um;
-    const std::vector<uint32_t> touched = grf_.within(p, radius);
+    std::vector<uint32_t> touched = grf_.within(p, radius);
+    retired_.push_back(0);
+    std::erase_if(touched, [&](uint32_t r) { return retired_[r] != 0; });
+    // touched is ascending and ends with the new report; the cap keeps the most recent ones.
+    if (redescent_cap_ != 0 && touched.size() > size_t{redescent_cap_} + 1)
+        touched.erase(touched.begin(), touched.end() - (redescent_cap_ + 1));
     last_descents_ = 0;
+    if (undo) undo->old_ends.clear();
     for (uint32_t r : touched) {
         const Result<Point, MathError> end = descend(grf_.point(r));
         if (!end) return fail(end.error());
+        if (undo && r < ends_.size()) undo->old_ends.emplace_back(r, ends_[r]);
         place_end(r, *end);
         ++last_descents_;
     }
+    last_touched_ = std::move(touched);
     return id;
+}
+
+void GrfClustering::pop_back(const Undo& undo) {
+    if (ends_.empty()) return;
+    for (auto it = undo.old_ends.rbegin(); it != undo.old_ends.rend(); ++it) place_end(it->first, it->second);
+    const uint32_t last = static_cast<uint32_t>(ends_.size() - 1);
+    auto& cell = end_grid_[end_cell(ends_[last])];
+    cell.erase(std::lower_bound(cell.begin(), cell.end(), last));
+    ends_.pop_back();
+    retired_.pop_back();
+    grf_.pop_back();
+    last_touched_.clear();
+}
+
+void GrfClustering::retire(uint32_t id) {
+    if (id >= ends_.size() || retired_[id]) return;
+    auto& cell = end_grid_[end_cell(ends_[id])];
+    cell.erase(std::lower_bound(cell.begin(), cell.end(), id));
+    retired_[id] = 1;
+}
+
+void GrfClustering::unretire(uint32_t id) {
+    if (id >= ends_.size() || !retired_[id]) return;
+    auto& cell = end_grid_[end_cell(ends_[id])];
+    cell.insert(std::lower_bound(cell.begin(), cell.end(), id), id);
+    retired_[id] = 0;
 }
 
 void GrfClustering::component(uint32_t seed, std::vector<uint8_t>& seen, std::vector<uint32_t>& out) const {
@@ -118,6 +156,7 @@ void GrfClustering::component(uint32_t seed, std::vector<uint8_t>& seen, std::ve
         const uint32_t a = stack.back();
         stack.pop_back();
         out.push_back(a);
+        ++visits_;
         const CellKey c = end_cell(ends_[a]);
         for (int64_t dx = -1; dx <= 1; ++dx) {
             for (int64_t dy = -1; dy <= 1; ++dy) {
@@ -136,6 +175,7 @@ void GrfClustering::component(uint32_t seed, std::vector<uint8_t>& seen, std::ve
 
 Result<std::vector<uint32_t>, MathError> GrfClustering::cluster_of(uint32_t id) const {
     if (id >= ends_.size()) return fail(MathError::unknown_report);
+    if (retired_[id]) return std::vector<uint32_t>{id};
     std::vector<uint8_t> seen(ends_.size(), 0);
     std::vector<uint32_t> out;
     component(id, seen, out);
@@ -146,7 +186,7 @@ std::vector<std::vector<uint32_t>> GrfClustering::clusters() const {
     std::vector<uint8_t> seen(ends_.size(), 0);
     std::vector<std::vector<uint32_t>> out;
     for (uint32_t id = 0; id < ends_.size(); ++id) {
-        if (seen[id]) continue;
+        if (seen[id] || retired_[id]) continue;
         out.emplace_back();
         component(id, seen, out.back());
     }

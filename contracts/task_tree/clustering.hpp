@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <map>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "contracts/task_tree/grf.hpp"
@@ -43,12 +44,32 @@ inline constexpr int64_t kTouchRadiusScales = 3;
 /// A node's report locations with their descents and clusters. Not thread-safe.
 class GrfClustering {
 public:
-    /// tolerance_um <= 0 selects the default, params.sigma_um.
-    explicit GrfClustering(const GrfParams& params, uint32_t max_steps = kDefaultMaxSteps, int64_t tolerance_um = 0);
+    /// tolerance_um <= 0 selects the default, params.sigma_um. redescent_cap > 0 limits the re-run descents
+    /// of an insert to the new report and the redescent_cap most recent touched reports (0: all touched).
+    explicit GrfClustering(const GrfParams& params, uint32_t max_steps = kDefaultMaxSteps, int64_t tolerance_um = 0,
+                           uint32_t redescent_cap = 0);
+
+    /// What an insert changed, to undo it (pop_back).
+    struct Undo {
+        std::vector<std::pair<uint32_t, Point>> old_ends;  ///< re-descended reports and their previous ends
+    };
 
     /// Adds a report at p and re-runs the descents its insertion touches. Returns the report's index (chain
-    /// order), or coordinate_out_of_range / fixed_point.
-    Result<uint32_t, MathError> insert(Point p);
+    /// order), or coordinate_out_of_range / fixed_point. When `undo` is given it receives what pop_back needs.
+    Result<uint32_t, MathError> insert(Point p, Undo* undo = nullptr);
+    /// Undoes the last insert, given its Undo record (after unretiring what was retired since).
+    void pop_back(const Undo& undo);
+    /// Takes a report out of the linkage: its end point is frozen and links to nothing, so it is a cluster
+    /// of its own and no longer re-descended; it still shapes the GRF. No-op when already retired.
+    void retire(uint32_t id);
+    /// Undoes retire(id).
+    void unretire(uint32_t id);
+    /// True when id is retired.
+    bool retired(uint32_t id) const noexcept { return id < retired_.size() && retired_[id] != 0; }
+    /// The ids of the reports whose descents the last insert re-ran (the new report included), ascending.
+    const std::vector<uint32_t>& last_touched() const noexcept { return last_touched_; }
+    /// Reports visited by cluster queries so far (for deterministic gas).
+    uint64_t visits() const noexcept { return visits_; }
 
     /// The number of reports.
     size_t size() const noexcept { return ends_.size(); }
@@ -56,12 +77,13 @@ public:
     Point end_point(uint32_t id) const noexcept { return ends_[id]; }
     /// The members of id's cluster, ascending. Returns unknown_report when id >= size().
     Result<std::vector<uint32_t>, MathError> cluster_of(uint32_t id) const;
-    /// Every cluster, ordered by smallest member; members ascending.
+    /// Every cluster of reports that are not retired, ordered by smallest member; members ascending.
     std::vector<std::vector<uint32_t>> clusters() const;
     /// The number of descents the last insert ran.
     size_t last_descents() const noexcept { return last_descents_; }
     /// The underlying field (for variance queries and rewards).
     LocalGrf& grf() noexcept { return grf_; }
+    const LocalGrf& grf() const noexcept { return grf_; }
     /// The end-point link tolerance in micrometres.
     int64_t tolerance_um() const noexcept { return tolerance_um_; }
 
@@ -75,8 +97,22 @@ private:
     uint32_t max_steps_;
     int64_t tolerance_um_;
     std::vector<Point> ends_;
-    std::map<CellKey, std::vector<uint32_t>> end_grid_;
+    /// Hash of a cell key (splitmix64 of both coordinates).
+    struct CellHash {
+        size_t operator()(const CellKey& k) const noexcept {
+            uint64_t z = static_cast<uint64_t>(k.first) * 0x9E3779B97F4A7C15ull ^ static_cast<uint64_t>(k.second);
+            z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+            z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+            return static_cast<size_t>(z ^ (z >> 31));
+        }
+    };
+    /// End points by tolerance cell. Only looked up, never iterated, so its hash order cannot reach a result.
+    std::unordered_map<CellKey, std::vector<uint32_t>, CellHash> end_grid_;
     size_t last_descents_ = 0;
+    uint32_t redescent_cap_ = 0;
+    std::vector<uint32_t> last_touched_;
+    std::vector<uint8_t> retired_;
+    mutable uint64_t visits_ = 0;
 };
 
 /// eq. 5: the deposit-weighted average of the observations, rounded to the nearest micrometre (ties away

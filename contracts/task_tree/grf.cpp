@@ -110,7 +110,7 @@ std::vector<uint32_t> LocalGrf::within(Point x, int64_t radius_um) const {
 }
 
 Result<void, MathError> LocalGrf::forward(const Factor& f, Point x, std::vector<Fixed48>& k,
-                                          std::vector<Fixed48>& v) const {
+                                          std::vector<Fixed48>& v) {
     const size_t n = f.ids.size();
     k.resize(n);
     v.resize(n);
@@ -127,7 +127,7 @@ Result<void, MathError> LocalGrf::forward(const Factor& f, Point x, std::vector<
     return {};
 }
 
-Result<void, MathError> LocalGrf::append(Factor& f, uint32_t id) const {
+Result<void, MathError> LocalGrf::append(Factor& f, uint32_t id) {
     std::vector<Fixed48> k, v;
     if (auto r = forward(f, points_[id], k, v); !r) return r;
     vm::FixedAccumulator<48> acc;
@@ -151,11 +151,31 @@ LocalGrf::Factor& LocalGrf::factor_for(CellKey cell) {
     if (it != factors_.end()) return it->second;
     Factor& f = factors_[cell];
     const Point corner{cell.first * params_.cell_um, cell.second * params_.cell_um};
-    for (uint32_t id : neighbours(corner)) {
+    std::vector<uint32_t> ids = neighbours(corner);
+    // The cap keeps the most recent points: the field follows what robots report now.
+    if (params_.neighbour_cap != 0 && ids.size() > params_.neighbour_cap)
+        ids.erase(ids.begin(), ids.end() - params_.neighbour_cap);
+    for (uint32_t id : ids) {
         // Cannot fail for in-range points and valid parameters (all quantities stay below 2^31).
         if (!append(f, id)) break;
     }
     return f;
+}
+
+uint64_t LocalGrf::block_size(CellKey c) const {
+    uint64_t n = 0;
+    for (int64_t dx = -1; dx <= 1; ++dx) {
+        for (int64_t dy = -1; dy <= 1; ++dy) {
+            const auto it = grid_.find({c.first + dx, c.second + dy});
+            if (it != grid_.end()) n += it->second.size();
+        }
+    }
+    return params_.neighbour_cap != 0 ? std::min<uint64_t>(n, params_.neighbour_cap) : n;
+}
+
+void LocalGrf::count_query(uint64_t n, uint64_t passes) noexcept {
+    exps_ += n;
+    mads_ += passes * n * (n + 1) / 2 + n;
 }
 
 Result<uint32_t, MathError> LocalGrf::insert(Point p) {
@@ -164,20 +184,45 @@ Result<uint32_t, MathError> LocalGrf::insert(Point p) {
     points_.push_back(p);
     const CellKey c = cell_of(p);
     grid_[c].push_back(id);
+    // Charged as one new Cholesky row in each of the 9 factors whose block holds p, whether or not those
+    // factors are cached: the charge depends on the points only.
+    for (int64_t dx = -1; dx <= 1; ++dx)
+        for (int64_t dy = -1; dy <= 1; ++dy) count_query(block_size({c.first + dx, c.second + dy}), 1);
     // The new point has the largest index, so it goes last in every cached factor whose block contains it.
     for (int64_t dx = -1; dx <= 1; ++dx) {
         for (int64_t dy = -1; dy <= 1; ++dy) {
             const auto it = factors_.find({c.first + dx, c.second + dy});
             if (it == factors_.end()) continue;
+            // A full factor would drop its oldest point: rebuilt on its next use instead.
+            if (params_.neighbour_cap != 0 && it->second.ids.size() >= params_.neighbour_cap) {
+                factors_.erase(it);
+                continue;
+            }
             if (auto r = append(it->second, id); !r) return fail(r.error());
         }
     }
     return id;
 }
 
+void LocalGrf::pop_back() {
+    if (points_.empty()) return;
+    const Point p = points_.back();
+    points_.pop_back();
+    const CellKey c = cell_of(p);
+    auto g = grid_.find(c);
+    if (g != grid_.end()) {
+        g->second.pop_back();
+        if (g->second.empty()) grid_.erase(g);
+    }
+    // Every factor whose block held p is rebuilt on its next use (a pure function of the points).
+    for (int64_t dx = -1; dx <= 1; ++dx)
+        for (int64_t dy = -1; dy <= 1; ++dy) factors_.erase({c.first + dx, c.second + dy});
+}
+
 Result<Fixed48, MathError> LocalGrf::variance(Point x) {
     if (!in_range(x)) return fail(MathError::coordinate_out_of_range);
     const Factor& f = factor_for(cell_of(x));
+    count_query(f.ids.size(), 1);
     std::vector<Fixed48> k, v;
     if (auto r = forward(f, x, k, v); !r) return fail(r.error());
     vm::FixedAccumulator<48> acc;
@@ -194,6 +239,8 @@ Result<Fixed48, MathError> LocalGrf::variance_reduction(Point x, Point p) {
     if (cp.first < cx.first - 1 || cp.first > cx.first + 1 || cp.second < cx.second - 1 || cp.second > cx.second + 1)
         return Fixed48{};
     const Factor& f = factor_for(cx);
+    count_query(f.ids.size(), 1);
+    count_query(f.ids.size(), 1);
     std::vector<Fixed48> kx, vx, kp, vp;
     if (auto r = forward(f, x, kx, vx); !r) return fail(r.error());
     if (auto r = forward(f, p, kp, vp); !r) return fail(r.error());
@@ -217,6 +264,7 @@ Result<Fixed48, MathError> LocalGrf::variance_reduction(Point x, Point p) {
 Result<FieldSample, MathError> LocalGrf::sample(Point x) {
     if (!in_range(x)) return fail(MathError::coordinate_out_of_range);
     const Factor& f = factor_for(cell_of(x));
+    count_query(f.ids.size(), 2);
     std::vector<Fixed48> k, v;
     if (auto r = forward(f, x, k, v); !r) return fail(r.error());
     const size_t n = f.ids.size();

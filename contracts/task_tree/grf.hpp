@@ -70,6 +70,9 @@ struct GrfParams {
     Fixed48 noise;            ///< diagonal jitter of C
     int64_t sigma_um = 0;     ///< round(sqrt(l)), the length scale
     int64_t cell_um = 0;      ///< ceil(kLocalRadiusScales * sqrt(l)), the local-GP cell side
+    /// The local GP of a cell uses at most this many points: the most recent ones (largest indices) of its
+    /// 3 x 3 block, in chain order. 0 means no cap.
+    uint32_t neighbour_cap = 0;
 };
 
 /// Default noise: 2^-10 (about 1e-3), exact in binary; enough to keep the factor of 30 coincident reports
@@ -101,6 +104,13 @@ public:
 
     /// Appends p (chain order). Returns its index, or coordinate_out_of_range.
     Result<uint32_t, MathError> insert(Point p);
+    /// Removes the last point (undoes the last insert). No-op when empty.
+    void pop_back();
+    /// Work charged so far, for deterministic gas: kernel evaluations (exp) and fixed-point multiply-adds,
+    /// counted by formula from neighbour-set sizes (never from what the factor cache happened to hold), so
+    /// both are pure functions of the sequence of calls made on the field.
+    uint64_t exp_count() const noexcept { return exps_; }
+    uint64_t mad_count() const noexcept { return mads_; }
 
     /// The number of stored points.
     size_t size() const noexcept { return points_.size(); }
@@ -136,15 +146,21 @@ private:
     };
 
     Factor& factor_for(CellKey cell);
-    Result<void, MathError> append(Factor& f, uint32_t id) const;
+    /// The (capped) size of the neighbour set of queries in cell c.
+    uint64_t block_size(CellKey c) const;
+    /// Charges one query over n points with `passes` triangular solves.
+    void count_query(uint64_t n, uint64_t passes) noexcept;
+    Result<void, MathError> append(Factor& f, uint32_t id);
     /// v = L^-1 k_x for the factor's points. Returns fixed_point on overflow.
-    Result<void, MathError> forward(const Factor& f, Point x, std::vector<Fixed48>& k, std::vector<Fixed48>& v) const;
+    Result<void, MathError> forward(const Factor& f, Point x, std::vector<Fixed48>& k, std::vector<Fixed48>& v);
     bool in_range(Point p) const noexcept;
 
     GrfParams params_;
     std::vector<Point> points_;
     std::map<CellKey, std::vector<uint32_t>> grid_;
     std::map<CellKey, Factor> factors_;
+    uint64_t exps_ = 0;
+    uint64_t mads_ = 0;
 };
 
 }  // namespace swarm::contracts::task_tree

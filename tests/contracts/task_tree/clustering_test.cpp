@@ -100,6 +100,44 @@ TEST(GrfClusteringTest, SparseLineSplitsIntoSingletons) {
     for (uint32_t i = 0; i < 10; ++i) EXPECT_EQ(c.end_point(i), pts[i]);
 }
 
+// The contract's undo path: an insert followed by pop_back leaves exactly the state before it, also with the
+// neighbour and redescent caps the contract uses; later inserts then give the same bits as never inserting.
+TEST(GrfClusteringTest, PopBackUndoesAnInsertExactly) {
+    GrfParams g = params();
+    g.neighbour_cap = 16;
+    const std::vector<Point> pts = three_clouds(9);
+    GrfClustering a(g, 24, 12'500, 2), b(g, 24, 12'500, 2);
+    for (size_t i = 0; i + 1 < pts.size(); ++i) {
+        ASSERT_TRUE(a.insert(pts[i]));
+        ASSERT_TRUE(b.insert(pts[i]));
+        if (i % 5 == 0) {
+            GrfClustering::Undo u;
+            ASSERT_TRUE(a.insert({pts[i].x_um + 3'000, pts[i].y_um - 2'000}, &u));
+            a.pop_back(u);
+        }
+    }
+    ASSERT_TRUE(a.insert(pts.back()));
+    ASSERT_TRUE(b.insert(pts.back()));
+    ASSERT_EQ(a.size(), b.size());
+    for (uint32_t i = 0; i < a.size(); ++i) EXPECT_EQ(a.end_point(i), b.end_point(i)) << i;
+    EXPECT_EQ(a.clusters(), b.clusters());
+    EXPECT_EQ(a.grf().variance({800'000, 800'000})->raw(), b.grf().variance({800'000, 800'000})->raw());
+}
+
+TEST(GrfClusteringTest, RetiredReportsLeaveTheLinkage) {
+    const std::vector<Point> pts = three_clouds(10);
+    GrfClustering c = cluster_all(pts);
+    const auto before = *c.cluster_of(0);
+    ASSERT_GT(before.size(), 10u);
+    c.retire(0);
+    EXPECT_TRUE(c.retired(0));
+    EXPECT_EQ(*c.cluster_of(0), std::vector<uint32_t>{0});
+    const auto without = *c.cluster_of(before[1]);
+    EXPECT_EQ(std::count(without.begin(), without.end(), 0u), 0);
+    c.unretire(0);
+    EXPECT_EQ(*c.cluster_of(0), before);
+}
+
 TEST(GrfClusteringTest, SameSequenceIsBitIdentical) {
     const std::vector<Point> pts = three_clouds(5);
     GrfClustering a = cluster_all(pts), b = cluster_all(pts);
