@@ -1,6 +1,8 @@
 #include "chain/block/execute.hpp"
 
+#include "chain/execution/sender_cache.hpp"
 #include "chain/state/state_root.hpp"
+#include "vm/native/registry.hpp"
 
 namespace swarm::chain {
 
@@ -48,6 +50,9 @@ BlockEnv block_env(const Header& header, const ChainConfig& config, const BlockH
     env.excess_blob_gas = header.excess_blob_gas;
     env.chain_id = uint256{config.chain_id};
     env.block_hashes = block_hashes;
+    // Native contracts (vm/native) dispatch through the process-wide registry; chain/natives registers every
+    // kind in it when a genesis with natives is opened (Blockchain::open, ledger replay).
+    env.natives = &vm::native::default_registry();
     return env;
 }
 
@@ -63,7 +68,8 @@ Result<BlockOutcome, BlockFailure> execute_block(State& state, const Block& bloc
         const Transaction& tx = block.transactions[i];
         if (auto c = check_transaction(tx, config.chain_id); !c)
             return fail(BlockFailure{BlockError::kInvalidTransaction, i, c.error(), {}});
-        auto sender = recover_sender(tx);
+        // The mempool usually recovered this sender already (see SenderCache).
+        auto sender = SenderCache::global().recover(tx, transaction_hash(tx));
         if (!sender) return fail(BlockFailure{BlockError::kBadSignature, i, sender.error(), {}});
         // gas_used <= gas_limit is kept by transition(): it rejects a tx whose limit exceeds the gas left.
         const int64_t gas_left = static_cast<int64_t>(h.gas_limit - std::min(h.gas_limit, out.gas_used));
@@ -93,7 +99,7 @@ AppliedTransactions apply_candidates(State& state, const Header& header, std::sp
     AppliedTransactions out;
     for (const Transaction& tx : candidates) {
         if (!check_transaction(tx, config.chain_id)) continue;
-        auto sender = recover_sender(tx);
+        auto sender = SenderCache::global().recover(tx, transaction_hash(tx));
         if (!sender) continue;
         const int64_t gas_left = static_cast<int64_t>(header.gas_limit - std::min(header.gas_limit, out.gas_used));
         auto r = transition(state, env, tx, *sender, gas_left);

@@ -6,7 +6,7 @@
 ///       "timestamp": 0, "gasLimit": 30000000,
 ///       "extraData": "0x..." | "signers": ["0x...", ...],
 ///       "alloc": { "0xaddr": { "balance": "0x..", "nonce": 0, "code": "0x..", "storage": { "0x..": "0x.." } } },
-///       "native": [ { "kind": "token", "address": "0x...", "params": { ... } } ] }
+///       "native": [ { "kind": "swarm:token", "address": "0x...", "params": { ... } } ] }
 /// Integers may be JSON numbers, decimal strings or 0x-hex strings. Parsing never throws and never aborts:
 /// every malformed input gets an Error naming the field. Pure functions, thread-safe.
 
@@ -79,7 +79,8 @@ Result<Genesis> parse_genesis(std::string_view json) noexcept;
 /// The Clique checkpoint extra data: 32 zero bytes of vanity || sorted signers || 65 zero bytes of seal.
 bytes checkpoint_extra_data(const std::vector<Address>& sorted_signers);
 
-/// The genesis state: every alloc account (native contracts are not instantiated here).
+/// The genesis state: every alloc account (native contracts are not instantiated here; the chain's genesis state is
+/// chain::natives::genesis_state_with_natives(), which adds them).
 State genesis_state(const Genesis& genesis);
 
 /// The genesis header: number 0, difficulty 1, the checkpoint extra data, the state root of `state`, empty

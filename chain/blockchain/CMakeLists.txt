@@ -2,4 +2,4 @@
 # fork choice and reorg), block building, head and lookups, new-head events. Thread-safe behind one mutex.
 swarm_library(NAME chain_blockchain
     SOURCES blockchain.cpp
-    DEPS swarm::chain::consensus swarm::chain::storage swarm::chain::block Threads::Threads)
+    DEPS swarm::chain::consensus swarm::chain::storage swarm::chain::block swarm::chain::natives Threads::Threads)

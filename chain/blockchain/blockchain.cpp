@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "chain/natives/natives.hpp"
 #include "chain/state/state_root.hpp"
 
 namespace swarm::chain {
@@ -154,7 +155,10 @@ Blockchain::Blockchain(const Genesis& genesis, ChainStore* store)
 
 Result<std::unique_ptr<Blockchain>> Blockchain::open(const Genesis& genesis, ChainStore* store) {
     std::unique_ptr<Blockchain> bc(new Blockchain(genesis, store));
-    auto state = std::make_shared<State>(genesis_state(genesis));
+    // The genesis state includes the native contracts of genesis.native (and registers their kinds).
+    auto initial = natives::genesis_state_with_natives(genesis);
+    if (!initial) return fail(initial.error());
+    auto state = std::make_shared<State>(std::move(*initial));
     Block gblock = genesis_block(genesis, *state);
     bc->genesis_hash_ = gblock.hash();
 
@@ -239,8 +243,22 @@ clique::ForkCandidate Blockchain::candidate(const Entry& e) const {
 
 void Blockchain::prune_states() {
     const uint64_t head_number = entries_.at(head_).block.header.number;
-    for (auto& [hash, e] : entries_)
-        if (hash != head_ && e.block.header.number + kStateWindow < head_number) e.state.reset();
+    for (auto it = entries_.begin(); it != entries_.end();) {
+        Entry& e = it->second;
+        const uint64_t number = e.block.header.number;
+        // With a store, blocks far below the head are served from it (every lookup falls back to the store), so
+        // memory stays bounded over a long run instead of growing with every block.
+        if (store_ != nullptr && number != 0 && number + kMemoryWindow < head_number) {
+            if (auto c = canonical_.find(number); c != canonical_.end() && c->second == it->first) {
+                for (const Transaction& tx : e.block.transactions) tx_index_.erase(transaction_hash(tx));
+                canonical_.erase(c);
+            }
+            it = entries_.erase(it);
+            continue;
+        }
+        if (it->first != head_ && number + kStateWindow < head_number) e.state.reset();
+        ++it;
+    }
 }
 
 Result<ImportResult, ImportFailure> Blockchain::import_block(const Block& block) {
@@ -248,9 +266,17 @@ Result<ImportResult, ImportFailure> Blockchain::import_block(const Block& block)
     Block new_head_block;
     std::vector<Block> removed_blocks;
     ImportResult result;
+    const Hash hash = block.hash();
+    // Phase 1, locked: the header against its parent, and a snapshot of what execution needs. Execution
+    // itself runs unlocked (phase 2) so readers (RPC, the mempool's account lookups) are not stalled for the
+    // length of a large block; published states are immutable, so the parent's state can be read unlocked.
+    std::shared_ptr<const State> parent_state;
+    AncestorHashes hashes;
+    Address sealer_address;
+    uint256 parent_total_difficulty;
+    std::optional<BuiltBlock> built;
     {
         std::lock_guard lock(mutex_);
-        const Hash hash = block.hash();
         result.old_head = head_;
         result.new_head = head_;
         if (entries_.count(hash) != 0) return result;  // kAlreadyKnown
@@ -265,15 +291,28 @@ Result<ImportResult, ImportFailure> Blockchain::import_block(const Block& block)
             return fail(std::move(f));
         }
         if (!parent->state) return fail(failure(ImportError::kStateUnavailable));
+        sealer_address = *sealer;
+        parent_total_difficulty = parent->total_difficulty;
+        parent_state = parent->state;
 
-        AncestorHashes hashes;
         const Entry* a = parent;
         for (int i = 0; i < 256 && a != nullptr; ++i) {
             hashes.add(static_cast<int64_t>(a->block.header.number), a->hash);
             if (a->block.header.number == 0) break;
             a = find(a->block.header.parent_hash);
         }
-        auto state = std::make_shared<State>(*parent->state);
+        if (built_ && built_->hash == hash) built = std::move(*built_);
+        built_.reset();
+    }
+
+    // Phase 2, unlocked: execute on a private copy (or reuse the execution of a block this node built).
+    std::shared_ptr<State> state;
+    std::vector<Receipt> receipts;
+    if (built) {
+        state = std::move(built->state);
+        receipts = std::move(built->receipts);
+    } else {
+        state = std::make_shared<State>(*parent_state);
         auto outcome = execute_block(*state, block, genesis_.config, &hashes);
         if (!outcome) {
             ImportFailure f = failure(map_execution(outcome.error().error));
@@ -281,12 +320,20 @@ Result<ImportResult, ImportFailure> Blockchain::import_block(const Block& block)
             f.execution = outcome.error();
             return fail(std::move(f));
         }
+        receipts = std::move(outcome->receipts);
+    }
 
+    // Phase 3, locked: store, fork choice, canonical chain.
+    {
+        std::lock_guard lock(mutex_);
+        result.old_head = head_;
+        result.new_head = head_;
+        if (entries_.count(hash) != 0) return result;  // imported meanwhile by another thread
         Entry entry{block,
                     hash,
-                    std::move(outcome->receipts),
-                    parent->total_difficulty + block.header.difficulty,
-                    *sealer,
+                    std::move(receipts),
+                    parent_total_difficulty + block.header.difficulty,
+                    sealer_address,
                     std::move(state)};
         const Entry& head = entries_.at(head_);
         const bool better = clique::is_better(candidate(entry), candidate(head), signers_);
@@ -364,44 +411,52 @@ Result<ImportResult, ImportFailure> Blockchain::import_block(const Block& block)
 
 Result<Block, BuildError> Blockchain::build_block(const std::vector<Transaction>& candidates, uint64_t timestamp,
                                                   const PrivateKey& signer) {
-    std::lock_guard lock(mutex_);
-    const Entry& parent = entries_.at(head_);
-    const Address me = signer.address();
-    if (!signers_.contains(me)) return fail(BuildError::kNotASigner);
-    if (!clique::may_seal(signers_, me, recent_sealers(parent))) return fail(BuildError::kSignedRecently);
-    const Header& ph = parent.block.header;
-    if (timestamp < ph.timestamp || timestamp - ph.timestamp < genesis_.config.clique.period)
-        return fail(BuildError::kBadTimestamp);
-    if (!parent.state) return fail(BuildError::kStateUnavailable);
-
+    // Header and snapshot under the lock; execution and sealing without it (as in import_block).
     Block b;
     Header& h = b.header;
-    h.parent_hash = parent.hash;
-    h.number = ph.number + 1;
-    h.gas_limit = ph.gas_limit;
-    h.timestamp = timestamp;
-    h.difficulty = signers_.difficulty(h.number, me);
-    h.base_fee_per_gas = genesis_.config.base_fee_per_gas;
-    h.extra_data = clique::is_checkpoint(h.number, genesis_.config.clique)
-                       ? checkpoint_extra_data(signers_.signers())
-                       : bytes(clique::kExtraVanity + clique::kExtraSeal, 0);
     AncestorHashes hashes;
-    const Entry* a = &parent;
-    for (int i = 0; i < 256 && a != nullptr; ++i) {
-        hashes.add(static_cast<int64_t>(a->block.header.number), a->hash);
-        if (a->block.header.number == 0) break;
-        a = find(a->block.header.parent_hash);
+    std::shared_ptr<const State> parent_state;
+    {
+        std::lock_guard lock(mutex_);
+        const Entry& parent = entries_.at(head_);
+        const Address me = signer.address();
+        if (!signers_.contains(me)) return fail(BuildError::kNotASigner);
+        if (!clique::may_seal(signers_, me, recent_sealers(parent))) return fail(BuildError::kSignedRecently);
+        const Header& ph = parent.block.header;
+        if (timestamp < ph.timestamp || timestamp - ph.timestamp < genesis_.config.clique.period)
+            return fail(BuildError::kBadTimestamp);
+        if (!parent.state) return fail(BuildError::kStateUnavailable);
+        parent_state = parent.state;
+
+        h.parent_hash = parent.hash;
+        h.number = ph.number + 1;
+        h.gas_limit = ph.gas_limit;
+        h.timestamp = timestamp;
+        h.difficulty = signers_.difficulty(h.number, me);
+        h.base_fee_per_gas = genesis_.config.base_fee_per_gas;
+        h.extra_data = clique::is_checkpoint(h.number, genesis_.config.clique)
+                           ? checkpoint_extra_data(signers_.signers())
+                           : bytes(clique::kExtraVanity + clique::kExtraSeal, 0);
+        const Entry* a = &parent;
+        for (int i = 0; i < 256 && a != nullptr; ++i) {
+            hashes.add(static_cast<int64_t>(a->block.header.number), a->hash);
+            if (a->block.header.number == 0) break;
+            a = find(a->block.header.parent_hash);
+        }
     }
-    State state = *parent.state;
-    AppliedTransactions applied = apply_candidates(state, h, candidates, genesis_.config, &hashes);
+    auto state = std::make_shared<State>(*parent_state);
+    AppliedTransactions applied = apply_candidates(*state, h, candidates, genesis_.config, &hashes);
     b.transactions = std::move(applied.included);
     h.gas_used = applied.gas_used;
     h.blob_gas_used = applied.blob_gas_used;
     h.transactions_root = transactions_root(b.transactions);
     h.receipts_root = receipts_root(applied.receipts);
     h.logs_bloom = block_bloom(applied.receipts);
-    h.state_root = state_root(state);
+    h.state_root = state_root(*state);
     if (!clique::seal(h, signer)) return fail(BuildError::kSealFailed);
+    // import_block of this very block (same hash, hence same parent and contents) reuses this execution.
+    std::lock_guard lock(mutex_);
+    built_ = BuiltBlock{b.hash(), std::move(state), std::move(applied.receipts)};
     return b;
 }
 

@@ -3,13 +3,17 @@
 /// (EIP-225), executed on a copy of its parent's post-state, compared with its header's roots, stored in one
 /// atomic batch, and the head follows the EIP-3436 fork choice, reorganizing when a side branch wins.
 ///
-/// Memory: every block imported or loaded in this process stays in memory (a swarm run is hours, not years);
-/// post-states are kept for the head and the kStateWindow blocks below it, so a side branch can be executed
-/// when it forks at most that deep. On open() with a store, the head, its state and the 256 canonical blocks
-/// below it are loaded back (no re-execution). Signer votes are not supported (see clique.hpp).
+/// Memory: without a store every imported block stays in memory; with one, only the kMemoryWindow blocks below
+/// the head do (older ones are read from the store). Post-states are kept for the head and the kStateWindow
+/// blocks below it, so a side branch can be executed when it forks at most that deep. On open() with a store, the head,
+/// its state and the 256 canonical blocks below it are loaded back (no re-execution). Signer votes are not supported
+/// (see clique.hpp).
 ///
-/// Thread safety: every public method may be called from any thread; one internal mutex serializes them.
-/// on_new_head callbacks run on the importing thread after the mutex is released (they may call back in).
+/// Thread safety: every public method may be called from any thread; one internal mutex guards the chain, and
+/// import_block/build_block hold it only around their bookkeeping, not while executing transactions (published
+/// states are immutable), so readers are not stalled by a large block. A block built by build_block() is not
+/// executed again when it is imported. on_new_head callbacks run on the importing thread after the mutex is
+/// released (they may call back in).
 
 #include <cstdint>
 #include <functional>
@@ -114,6 +118,9 @@ class Blockchain {
   public:
     /// Post-states kept below the head.
     static constexpr uint64_t kStateWindow = 128;
+    /// With a store, blocks (bodies, receipts, lookups) are held in memory only this far below the head; older
+    /// ones are read back from the store on demand. Covers BLOCKHASH's 256 ancestors and the state window.
+    static constexpr uint64_t kMemoryWindow = 512;
 
     /// Opens the chain of `genesis`. With a store that holds a chain, resumes at its head (the stored genesis
     /// must match: else an Error); with an empty store, writes the genesis block. `store` may be null
@@ -186,6 +193,13 @@ class Blockchain {
     clique::ForkCandidate candidate(const Entry& e) const;
     void prune_states();
 
+    /// The execution of the last block build_block() produced, for its import.
+    struct BuiltBlock {
+        Hash hash;
+        std::shared_ptr<State> state;
+        std::vector<Receipt> receipts;
+    };
+
     Genesis genesis_;
     clique::SignerSet signers_;
     ChainStore* store_;
@@ -196,6 +210,7 @@ class Blockchain {
     std::map<uint64_t, Hash> canonical_;
     std::unordered_map<Hash, TxLookup, FixedBytesHasher> tx_index_;
     Hash head_;
+    std::optional<BuiltBlock> built_;
     std::vector<std::function<void(const Block&, const std::vector<Block>&)>> callbacks_;
 };
 

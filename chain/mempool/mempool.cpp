@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "chain/execution/sender_cache.hpp"
 #include "vm/crypto/keccak.hpp"
 
 namespace swarm::chain {
@@ -79,29 +80,81 @@ std::string_view to_string(AddOutcome o) noexcept {
     return "unknown outcome";
 }
 
-Result<AddOutcome, MempoolError> Mempool::add(const Transaction& tx, const AccountSource& accounts) {
-    const bytes encoded = encode_transaction(tx);
-    if (encoded.size() > config_.max_tx_bytes) return fail(MempoolError::kOversized);
+Result<void, MempoolError> Mempool::check_stateless(const Transaction& tx, size_t encoded_size) const {
+    if (encoded_size > config_.max_tx_bytes) return fail(MempoolError::kOversized);
     if (!tx.chain_id || *tx.chain_id != config_.chain_id) return fail(MempoolError::kWrongChainId);
     if (auto ok = check_transaction(tx, config_.chain_id); !ok) {
         return fail(ok.error() == TxError::kWrongChainId ? MempoolError::kWrongChainId : MempoolError::kInvalid);
     }
-    auto sender = recover_sender(tx);
+    return {};
+}
+
+Result<AddOutcome, MempoolError> Mempool::add(const Transaction& tx, const AccountSource& accounts) {
+    const bytes encoded = encode_transaction(tx);
+    if (auto ok = check_stateless(tx, encoded.size()); !ok) return fail(ok.error());
+    const Hash hash = keccak256(encoded);
+    auto sender = SenderCache::global().recover(tx, hash);
     if (!sender) return fail(MempoolError::kBadSignature);
     std::lock_guard lock(mutex_);
-    return add_locked(tx, *sender, keccak256(encoded), accounts);
+    return add_locked(tx, *sender, hash, accounts);
 }
 
 Result<AddOutcome, MempoolError> Mempool::add(const Transaction& tx, const Address& sender,
                                               const AccountSource& accounts) {
     const bytes encoded = encode_transaction(tx);
-    if (encoded.size() > config_.max_tx_bytes) return fail(MempoolError::kOversized);
-    if (!tx.chain_id || *tx.chain_id != config_.chain_id) return fail(MempoolError::kWrongChainId);
-    if (auto ok = check_transaction(tx, config_.chain_id); !ok) {
-        return fail(ok.error() == TxError::kWrongChainId ? MempoolError::kWrongChainId : MempoolError::kInvalid);
-    }
+    if (auto ok = check_stateless(tx, encoded.size()); !ok) return fail(ok.error());
+    const Hash hash = keccak256(encoded);
+    SenderCache::global().remember(hash, sender);
     std::lock_guard lock(mutex_);
-    return add_locked(tx, sender, keccak256(encoded), accounts);
+    return add_locked(tx, sender, hash, accounts);
+}
+
+uint64_t Mempool::pending_end(const SenderTxs& s) noexcept {
+    uint64_t expect = s.account_nonce;
+    for (auto it = s.by_nonce.find(expect); it != s.by_nonce.end() && it->first == expect; ++it) ++expect;
+    return expect;
+}
+
+void Mempool::erase_locked(std::map<Address, SenderTxs>::iterator sit, uint64_t nonce) {
+    auto it = sit->second.by_nonce.find(nonce);
+    by_hash_.erase(it->second.hash);
+    sit->second.by_nonce.erase(it);
+    --total_;
+    if (sit->second.by_nonce.empty()) senders_.erase(sit);
+}
+
+bool Mempool::evict_for_locked(const Address& sender, const uint256& tip) {
+    // Step 2: the queued entry farthest ahead. Each sender's last entry is its farthest; it is queued when it
+    // lies beyond the executable run. `>=` while scanning ascending addresses makes the highest address win ties.
+    auto victim = senders_.end();
+    uint64_t victim_distance = 0;
+    for (auto sit = senders_.begin(); sit != senders_.end(); ++sit) {
+        const SenderTxs& s = sit->second;
+        const uint64_t last = s.by_nonce.rbegin()->first;
+        if (last < pending_end(s)) continue;
+        const uint64_t distance = last - s.account_nonce;
+        if (victim == senders_.end() || distance >= victim_distance) {
+            victim = sit;
+            victim_distance = distance;
+        }
+    }
+    if (victim == senders_.end()) {
+        // Step 3: every entry is executable; the cheapest tail, if strictly cheaper than the newcomer.
+        uint256 victim_tip;
+        for (auto sit = senders_.begin(); sit != senders_.end(); ++sit) {
+            // The newcomer's own tail is its predecessor: evicting it would leave the newcomer queued.
+            if (sit->first == sender) continue;
+            const uint256& t = sit->second.by_nonce.rbegin()->second.tx.max_priority_fee_per_gas;
+            if (t < tip && (victim == senders_.end() || t <= victim_tip)) {
+                victim = sit;
+                victim_tip = t;
+            }
+        }
+        if (victim == senders_.end()) return false;
+    }
+    erase_locked(victim, victim->second.by_nonce.rbegin()->first);
+    ++evicted_;
+    return true;
 }
 
 Result<AddOutcome, MempoolError> Mempool::add_locked(const Transaction& tx, const Address& sender,
@@ -137,10 +190,14 @@ Result<AddOutcome, MempoolError> Mempool::add_locked(const Transaction& tx, cons
         return fail(MempoolError::kSenderLimit);
     }
     if (total_ >= config_.max_total) {
+        const bool executable = tx.nonce == pending_end(s);
         if (s.by_nonce.empty()) senders_.erase(sender);
-        return fail(MempoolError::kPoolFull);
+        if (!executable || !evict_for_locked(sender, tx.max_priority_fee_per_gas)) return fail(MempoolError::kPoolFull);
     }
-    s.by_nonce.emplace(tx.nonce, Entry{tx, hash});
+    // Eviction may have erased this sender's map entry (when its only entry went): look it up again.
+    SenderTxs& target = senders_[sender];
+    target.account_nonce = account_nonce;
+    target.by_nonce.emplace(tx.nonce, Entry{tx, hash});
     by_hash_[hash] = HashRef{sender, tx.nonce};
     ++total_;
     return AddOutcome::kAdded;
@@ -198,6 +255,20 @@ size_t Mempool::size() const {
     return total_;
 }
 
+std::optional<uint64_t> Mempool::pending_nonce(const Address& sender) const {
+    std::lock_guard lock(mutex_);
+    auto it = senders_.find(sender);
+    if (it == senders_.end()) return std::nullopt;
+    const uint64_t end = pending_end(it->second);
+    if (end == it->second.account_nonce) return std::nullopt;
+    return end;
+}
+
+size_t Mempool::evicted() const {
+    std::lock_guard lock(mutex_);
+    return evicted_;
+}
+
 Hash Mempool::digest() const {
     std::vector<Hash> hashes;
     {
@@ -226,22 +297,25 @@ std::optional<Transaction> Mempool::get(const Hash& tx_hash) const {
 }
 
 size_t Mempool::remove_included(std::span<const Transaction> included) {
-    // Recover outside the lock: it is the expensive part.
+    // Hash and recover outside the lock: they are the expensive part.
+    std::vector<Hash> hashes;
+    hashes.reserve(included.size());
+    for (const Transaction& tx : included) hashes.push_back(transaction_hash(tx));
     std::vector<std::pair<Address, uint64_t>> used;
     used.reserve(included.size());
-    for (const Transaction& tx : included) {
-        const Hash h = transaction_hash(tx);
-        std::optional<Address> sender;
-        {
-            std::lock_guard lock(mutex_);
-            if (auto it = by_hash_.find(h); it != by_hash_.end()) sender = it->second.sender;
+    std::vector<size_t> unknown;
+    {
+        std::lock_guard lock(mutex_);
+        for (size_t i = 0; i < included.size(); ++i) {
+            if (auto it = by_hash_.find(hashes[i]); it != by_hash_.end())
+                used.emplace_back(it->second.sender, included[i].nonce);
+            else
+                unknown.push_back(i);
         }
-        if (!sender) {
-            auto r = recover_sender(tx);
-            if (!r) continue;
-            sender = *r;
-        }
-        used.emplace_back(*sender, tx.nonce);
+    }
+    for (size_t i : unknown) {
+        auto r = SenderCache::global().recover(included[i], hashes[i]);
+        if (r) used.emplace_back(*r, included[i].nonce);
     }
     std::lock_guard lock(mutex_);
     size_t dropped = 0;

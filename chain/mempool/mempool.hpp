@@ -75,8 +75,8 @@ struct MempoolConfig {
     uint64_t max_nonce_gap = 64;
     /// Transactions per sender, pending and queued together.
     size_t max_per_sender = 64;
-    /// Transactions in the whole pool.
-    size_t max_total = 4096;
+    /// Transactions in the whole pool: a few block periods of a 2,000 tx/s chain (about 5 MB when full).
+    size_t max_total = 16384;
     /// Largest canonical encoding accepted (128 KiB, as geth's txMaxSize).
     size_t max_tx_bytes = 128 * 1024;
     /// A replacement must raise both max_fee_per_gas and max_priority_fee_per_gas by at least this percentage
@@ -86,10 +86,14 @@ struct MempoolConfig {
 
 /// See the file comment.
 ///
-/// Pool-full policy: when max_total transactions are held, a new (sender, nonce) is rejected with kPoolFull;
-/// replacements are still accepted because they do not grow the pool. Rejecting instead of evicting keeps the
-/// pool's contents a function of the order in which nodes saw transactions only at the margin, and never lets a
-/// newcomer push out transactions other nodes still hold.
+/// Pool-full policy (max_total held), deterministic in the pool's contents:
+///   1. a transaction that would be queued (it leaves a nonce gap) is rejected with kPoolFull;
+///   2. an executable newcomer evicts the queued transaction farthest ahead of its sender's account nonce
+///      (ties: the highest sender address), which is the one least likely to be mined soon;
+///   3. with nothing queued, it evicts the cheapest executable tail of another sender (its highest nonce, so
+///      no gap opens) when the newcomer's priority fee is strictly higher (ties: the highest sender address);
+///   4. otherwise kPoolFull. Replacements are always considered because they do not grow the pool.
+/// Senders are recovered through SenderCache::global(), so block execution does not recover them again.
 class Mempool {
   public:
     explicit Mempool(MempoolConfig config = {}) : config_(config) {}
@@ -114,8 +118,15 @@ class Mempool {
     /// Number of executable transactions (the size of pending() without a limit).
     size_t pending_count() const;
 
+    /// The nonce after the sender's executable run (what eth_getTransactionCount "pending" answers), or nullopt
+    /// when the pool holds no executable transaction of the sender. No signature recovery: O(run length).
+    std::optional<uint64_t> pending_nonce(const Address& sender) const;
+
     /// Number of transactions held, pending and queued.
     size_t size() const;
+
+    /// Number of transactions evicted to make room (policy steps 2 and 3) since construction.
+    size_t evicted() const;
 
     /// keccak256 of the concatenated hashes of the executable transactions, sorted ascending: equal on two
     /// nodes exactly when their pending sets are equal (the lockstep clock compares it across nodes).
@@ -156,6 +167,13 @@ class Mempool {
                                                 const AccountSource& accounts);
     /// Drops entries of `sender` with a nonce below `nonce`; returns how many.
     size_t drop_below_locked(const Address& sender, uint64_t nonce);
+    /// Makes room for an executable transaction paying `tip` (policy steps 2 and 3); false when nothing may go.
+    bool evict_for_locked(const Address& sender, const uint256& tip);
+    /// Removes the entry (sender, nonce), which must exist.
+    void erase_locked(std::map<Address, SenderTxs>::iterator sit, uint64_t nonce);
+    /// One past the last nonce of the sender's executable run.
+    static uint64_t pending_end(const SenderTxs& s) noexcept;
+    Result<void, MempoolError> check_stateless(const Transaction& tx, size_t encoded_size) const;
     template <class F>
     void for_each_pending_locked(F&& f) const;
 
@@ -165,6 +183,7 @@ class Mempool {
     std::map<Address, SenderTxs> senders_;
     std::unordered_map<Hash, HashRef, FixedBytesHasher> by_hash_;
     size_t total_ = 0;
+    size_t evicted_ = 0;
 };
 
 }  // namespace swarm::chain

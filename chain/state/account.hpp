@@ -6,12 +6,16 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <vector>
 
 #include "vm/base/bytes.hpp"
 #include "vm/base/types.hpp"
 #include "vm/base/uint256.hpp"
 
 namespace swarm::chain {
+
+/// The storage trie of an account as of the last state root computation (defined in state_root.hpp).
+struct StorageTrieMemo;
 
 /// keccak256 of the empty string: the code hash of an account without code.
 inline constexpr Hash kEmptyCodeHash = [] {
@@ -50,6 +54,13 @@ struct Account {
     bool destructed = false;
     /// Per-transaction: modified or touched; if empty at the end of the transaction it is deleted (EIP-161).
     bool touched = false;
+
+    /// The storage trie as of the last state_root() over this account; null before the first. Immutable once
+    /// made, so copies of a State share it; state_root() replaces it (hence mutable) and only re-inserts the
+    /// slots listed in `storage_dirty`, so an account whose storage did not change costs nothing.
+    mutable std::shared_ptr<const StorageTrieMemo> storage_memo;
+    /// Slots written (or reverted) since storage_memo was made; may repeat a slot.
+    mutable std::vector<uint256> storage_dirty;
 
     /// EIP-161: no code, zero nonce, zero balance.
     bool is_empty() const noexcept { return nonce == 0 && !balance && code->empty(); }

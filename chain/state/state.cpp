@@ -133,6 +133,7 @@ vm::StorageStatus State::set_storage(const Address& addr, const uint256& key, co
     if (current != value) {
         journal_.push_back({Change::kStorage, addr, key, current, 0});
         slot.current = value;
+        if (acc.storage_memo) acc.storage_dirty.push_back(key);
         if (!acc.touched) touch(addr);
     }
 
@@ -207,9 +208,12 @@ void State::revert(size_t checkpoint) noexcept {
                 acc.code_hash = kEmptyCodeHash;
                 break;
             }
-            case Change::kStorage:
-                must_get(e.addr).storage[e.key].current = e.prev;
+            case Change::kStorage: {
+                Account& acc = must_get(e.addr);
+                acc.storage[e.key].current = e.prev;
+                if (acc.storage_memo) acc.storage_dirty.push_back(e.key);
                 break;
+            }
             case Change::kTransient:
                 transient_[SlotKey{e.addr, e.key}] = e.prev;
                 break;

@@ -5,15 +5,37 @@
 
 namespace swarm::chain {
 
+namespace {
+
+void put_slot(SecureTrie& trie, const uint256& key, const uint256& value) {
+    uint8_t k[32];
+    store_be(k, key);
+    if (value)
+        trie.insert(bytes_view{k, 32}, rlp::encode_uint(value));
+    else
+        trie.erase(bytes_view{k, 32});
+}
+
+}  // namespace
+
 Hash storage_root(const Account& account) {
-    SecureTrie trie;
-    for (const auto& [key, slot] : account.storage) {
-        if (!slot.current) continue;
-        uint8_t k[32];
-        store_be(k, key);
-        trie.insert(bytes_view{k, 32}, rlp::encode_uint(slot.current));
+    if (account.storage_memo && account.storage_dirty.empty()) return account.storage_memo->root;
+    auto memo = std::make_shared<StorageTrieMemo>();
+    if (account.storage_memo) {
+        // Copying keeps every cached node hash: only the dirty paths are rehashed by root().
+        memo->trie = account.storage_memo->trie;
+        for (const uint256& key : account.storage_dirty) {
+            auto it = account.storage.find(key);
+            put_slot(memo->trie, key, it == account.storage.end() ? uint256{} : it->second.current);
+        }
+    } else {
+        for (const auto& [key, slot] : account.storage)
+            if (slot.current) put_slot(memo->trie, key, slot.current);
     }
-    return trie.root();
+    memo->root = memo->trie.root();
+    account.storage_dirty.clear();
+    account.storage_memo = std::move(memo);
+    return account.storage_memo->root;
 }
 
 bytes encode_account(const Account& account, const Hash& storage_root) {

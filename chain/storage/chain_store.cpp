@@ -114,6 +114,11 @@ void write_state_diff(leveldb::WriteBatch& batch, const State* old_state, const 
                 batch.Put(ck, slice(*acc.code));
             }
         }
+        // The same storage-trie memo and no write since (chain/state/state_root.hpp): the storage is unchanged,
+        // so an untouched contract costs nothing however large its storage.
+        if (old != nullptr && acc.storage_memo && acc.storage_memo == old->storage_memo && acc.storage_dirty.empty() &&
+            old->storage_dirty.empty())
+            continue;
         for (const auto& [slot, value] : acc.storage) {
             const uint256 before = old != nullptr ? old_state->get_storage(addr, slot) : uint256{};
             if (value.current == before) continue;

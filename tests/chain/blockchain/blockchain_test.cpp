@@ -105,6 +105,30 @@ TEST_F(BlockchainTest, IncludesValidTransactionsAndSkipsInvalidOnes) {
     EXPECT_EQ(node->block_by_number(1)->hash(), b.hash());
 }
 
+TEST_F(BlockchainTest, BuiltBlockIsImportedWithoutReexecutionAndOthersAreExecuted) {
+    // Built and imported by the same node: the stored result equals a fresh execution on another node.
+    auto other = open_node();
+    const Block b1 = extend(*node, 1, {transfer(0, 10), transfer(1, 20)});
+    ASSERT_TRUE(other->import_block(b1).has_value());
+    EXPECT_EQ(node->head().state_root, other->head().state_root);
+    EXPECT_EQ(node->balance(bob), uint256{30});
+    EXPECT_EQ(*node->receipts(b1.hash()), *other->receipts(b1.hash()));
+
+    // A built block that is not the one imported next must not leak into that import: build a block with a
+    // transfer, import a different block (empty, same height) instead, then the built one as a competitor.
+    auto built = node->build_block({transfer(2, 5)}, node->head().timestamp + 2, keys[2]);
+    ASSERT_TRUE(built.has_value());
+    auto empty = other->build_block({}, other->head().timestamp + 2, keys[2]);
+    ASSERT_TRUE(empty.has_value());
+    ASSERT_NE(empty->hash(), built->hash());
+    ASSERT_TRUE(node->import_block(*empty).has_value());
+    EXPECT_EQ(node->head().hash(), empty->hash());
+    EXPECT_EQ(node->balance(bob), uint256{30}) << "the empty block's state, not the built one's";
+    auto r = node->import_block(*built);
+    ASSERT_TRUE(r.has_value()) << to_string(r.error());
+    EXPECT_EQ(node->nonce(alice.address()), r->status == ImportStatus::kSideChain ? 2u : 3u);
+}
+
 TEST_F(BlockchainTest, ImportingTwiceIsAlreadyKnown) {
     const Block b1 = extend(*node, 1);
     auto r = node->import_block(b1);
@@ -291,6 +315,41 @@ TEST_F(BlockchainTest, ReadersRunConcurrentlyWithImports) {
     EXPECT_EQ(node->head().number, 12u);
     EXPECT_EQ(node->balance(bob), uint256{12});
     EXPECT_LE(max_seen.load(), 12u);
+}
+
+TEST_F(BlockchainTest, OldBlocksLeaveMemoryButStayReadableFromTheStore) {
+    const fs::path dir = fs::temp_directory_path() / ("swarm-blockchain-window-" + std::to_string(::getpid()));
+    fs::remove_all(dir);
+    {
+        StorageOptions options;
+        options.sync = false;
+        auto store = ChainStore::open(dir.string(), options);
+        ASSERT_TRUE(store.has_value());
+        auto bc = open_node(store->get());
+        ASSERT_NE(bc, nullptr);
+        const uint64_t blocks = Blockchain::kMemoryWindow + 40;
+        std::vector<Block> made;
+        for (uint64_t n = 1; n <= blocks; ++n) {
+            std::vector<Transaction> txs;
+            if (n % 50 == 1) txs.push_back(transfer(n / 50, 1));
+            made.push_back(extend(*bc, n % 3, txs));
+        }
+        ASSERT_EQ(bc->head().number, blocks);
+        // Block 1 and its transaction are far below the memory window: served by the store.
+        auto b1 = bc->block_by_number(1);
+        ASSERT_TRUE(b1.has_value());
+        EXPECT_EQ(b1->hash(), made[0].hash());
+        EXPECT_TRUE(bc->block_by_hash(made[0].hash()).has_value());
+        EXPECT_TRUE(bc->receipts(made[0].hash()).has_value());
+        EXPECT_TRUE(bc->total_difficulty(made[0].hash()).has_value());
+        auto loc = bc->tx_lookup(transaction_hash(made[0].transactions.at(0)));
+        ASSERT_TRUE(loc.has_value());
+        EXPECT_EQ(loc->block_number, 1u);
+        EXPECT_EQ(loc->block_hash, made[0].hash());
+        EXPECT_EQ(bc->blocks_by_range(1, 3).size(), 3u);
+        EXPECT_EQ(bc->balance(bob), uint256{(blocks + 49) / 50});
+    }
+    fs::remove_all(dir);
 }
 
 TEST_F(BlockchainTest, ResumesFromStoreWithoutReexecution) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <thread>
 
+#include "chain/execution/sender_cache.hpp"
 #include "vm/crypto/keccak.hpp"
 #include "vm/crypto/secp256k1.hpp"
 
@@ -322,6 +323,106 @@ TEST_F(MempoolTest, ConcurrentAddsAreSafe) {
     for (auto& th : threads) th.join();
     EXPECT_EQ(p.size(), 80u);
     EXPECT_EQ(p.pending_count(), 80u);
+}
+
+TEST_F(MempoolTest, FullPoolEvictsFarthestQueuedForExecutable) {
+    for (int s = 0; s < 2; ++s)
+        for (uint64_t n = 0; n < 4; ++n) ASSERT_TRUE(add(make_tx(key(s), n)).has_value());
+    const Transaction near = make_tx(key(3), 2);
+    const Transaction far = make_tx(key(3), 5);
+    ASSERT_TRUE(add(near).has_value());
+    ASSERT_TRUE(add(far).has_value());
+    ASSERT_EQ(pool.size(), 10u);
+    ASSERT_EQ(pool.pending_count(), 8u);
+
+    // A queued newcomer never evicts.
+    EXPECT_EQ(add(make_tx(key(4), 3)).error(), MempoolError::kPoolFull);
+    // An executable one evicts key(3)'s nonce 5 (distance 5), then nonce 2.
+    EXPECT_EQ(*add(make_tx(key(4), 0)), AddOutcome::kAdded);
+    EXPECT_FALSE(pool.contains(transaction_hash(far)));
+    EXPECT_TRUE(pool.contains(transaction_hash(near)));
+    EXPECT_EQ(*add(make_tx(key(4), 1)), AddOutcome::kAdded);
+    EXPECT_FALSE(pool.contains(transaction_hash(near)));
+    EXPECT_EQ(pool.size(), 10u);
+    EXPECT_EQ(pool.pending_count(), 10u);
+    EXPECT_EQ(pool.evicted(), 2u);
+    // Nothing queued and nobody cheaper: full.
+    EXPECT_EQ(add(make_tx(key(4), 2)).error(), MempoolError::kPoolFull);
+}
+
+TEST_F(MempoolTest, FullPoolEvictsCheapestTailOfAnotherSender) {
+    // key(0): nonces 0..3 at tip 5; key(1): 0..3 at tip 1 (its tail, nonce 3, is the cheapest); key(2): 0..1 at tip 3.
+    for (uint64_t n = 0; n < 4; ++n) ASSERT_TRUE(add(make_tx(key(0), n, 10, 5)).has_value());
+    for (uint64_t n = 0; n < 4; ++n) ASSERT_TRUE(add(make_tx(key(1), n, 10, 1)).has_value());
+    for (uint64_t n = 0; n < 2; ++n) ASSERT_TRUE(add(make_tx(key(2), n, 10, 3)).has_value());
+    ASSERT_EQ(pool.size(), 10u);
+    // Paying no more than the cheapest tail: rejected.
+    EXPECT_EQ(add(make_tx(key(5), 0, 10, 1)).error(), MempoolError::kPoolFull);
+    EXPECT_EQ(*add(make_tx(key(5), 0, 10, 2)), AddOutcome::kAdded);
+    EXPECT_FALSE(pool.contains(transaction_hash(make_tx(key(1), 3, 10, 1))));
+    EXPECT_TRUE(pool.contains(transaction_hash(make_tx(key(1), 2, 10, 1))));
+    EXPECT_EQ(pool.pending_count(), 10u);
+    // key(2)'s own cheaper predecessor is never its victim: key(1)'s new tail (nonce 2, tip 1) goes instead.
+    EXPECT_EQ(*add(make_tx(key(2), 2, 10, 9)), AddOutcome::kAdded);
+    EXPECT_FALSE(pool.contains(transaction_hash(make_tx(key(1), 2, 10, 1))));
+    EXPECT_TRUE(pool.contains(transaction_hash(make_tx(key(2), 1, 10, 3))));
+    EXPECT_EQ(pool.pending_count(), 10u);
+    EXPECT_EQ(pool.evicted(), 2u);
+}
+
+TEST_F(MempoolTest, EvictionTieGoesToTheHighestSenderAddress) {
+    // Two senders each with one queued transaction at the same distance: the higher address loses it,
+    // whichever arrived first.
+    for (int order = 0; order < 2; ++order) {
+        Mempool p(config());
+        for (uint64_t n = 0; n < 4; ++n) ASSERT_TRUE(p.add(make_tx(key(0), n), accounts).has_value());
+        for (uint64_t n = 0; n < 4; ++n) ASSERT_TRUE(p.add(make_tx(key(1), n), accounts).has_value());
+        const Transaction qa = make_tx(key(2), 3);
+        const Transaction qb = make_tx(key(3), 3);
+        ASSERT_TRUE(p.add(order == 0 ? qa : qb, accounts).has_value());
+        ASSERT_TRUE(p.add(order == 0 ? qb : qa, accounts).has_value());
+        ASSERT_EQ(*p.add(make_tx(key(4), 0), accounts), AddOutcome::kAdded);
+        const bool a_higher = key(3).address() < key(2).address();
+        EXPECT_EQ(p.contains(transaction_hash(qa)), !a_higher) << "order " << order;
+        EXPECT_EQ(p.contains(transaction_hash(qb)), a_higher) << "order " << order;
+    }
+}
+
+TEST_F(MempoolTest, PendingNonceFollowsTheExecutableRun) {
+    EXPECT_FALSE(pool.pending_nonce(key(0).address()).has_value());
+    ASSERT_TRUE(add(make_tx(key(0), 2)).has_value());
+    EXPECT_FALSE(pool.pending_nonce(key(0).address()).has_value()) << "only queued";
+    ASSERT_TRUE(add(make_tx(key(0), 0)).has_value());
+    EXPECT_EQ(pool.pending_nonce(key(0).address()), 1u);
+    ASSERT_TRUE(add(make_tx(key(0), 1)).has_value());
+    EXPECT_EQ(pool.pending_nonce(key(0).address()), 3u);
+    EXPECT_FALSE(pool.pending_nonce(key(1).address()).has_value());
+}
+
+TEST_F(MempoolTest, AdmissionRemembersTheSenderForBlockExecution) {
+    const Transaction tx = make_tx(key(6), 0);
+    ASSERT_TRUE(add(tx).has_value());
+    const auto cached = SenderCache::global().find(transaction_hash(tx));
+    ASSERT_TRUE(cached.has_value());
+    EXPECT_EQ(*cached, key(6).address());
+}
+
+TEST(SenderCacheTest, RecoversOnMissAndKeepsTwoGenerations) {
+    SenderCache cache(2);
+    std::vector<Transaction> txs;
+    for (uint64_t n = 0; n < 5; ++n) txs.push_back(make_tx(key(0), n));
+    for (const auto& tx : txs) {
+        auto r = cache.recover(tx, transaction_hash(tx));
+        ASSERT_TRUE(r.has_value());
+        EXPECT_EQ(*r, key(0).address());
+    }
+    EXPECT_LE(cache.size(), 4u);
+    EXPECT_TRUE(cache.find(transaction_hash(txs[4])).has_value());
+    EXPECT_FALSE(cache.find(transaction_hash(txs[0])).has_value());
+    Transaction bad = txs[0];
+    bad.r = uint256{};
+    EXPECT_FALSE(cache.recover(bad, transaction_hash(bad)).has_value());
+    EXPECT_FALSE(cache.find(transaction_hash(bad)).has_value());
 }
 
 TEST(MempoolErrorTest, EveryErrorHasAName) {

@@ -259,3 +259,56 @@ TEST(StateRootTest, MatchesFixturePreStateRoots) {
 }
 
 }  // namespace
+
+namespace {
+
+/// The same accounts and current storage in a fresh State (no storage memos): the reference root.
+Hash rebuilt_root(const State& s) {
+    State fresh;
+    for (const auto& [a, acc] : s.accounts()) {
+        std::map<uint256, uint256> storage;
+        for (const auto& [k, slot] : acc.storage) storage[k] = slot.current;
+        fresh.put_account(a, acc.nonce, acc.balance, bytes(*acc.code), storage);
+    }
+    return state_root(fresh);
+}
+
+TEST(StateRootMemoTest, IncrementalRootsMatchARebuildThroughWritesRevertsAndCopies) {
+    State s = with_alice();
+    s.put_account(kBob, 0, uint256{1}, bytes{0x00}, {});
+    for (uint64_t k = 0; k < 200; ++k) (void)s.set_storage(kBob, uint256{k}, uint256{k + 1});
+    s.finalize_transaction();
+    const Hash r0 = state_root(s);
+    EXPECT_EQ(r0, rebuilt_root(s));
+    ASSERT_NE(s.find(kBob)->storage_memo, nullptr);
+    EXPECT_TRUE(s.find(kBob)->storage_dirty.empty());
+
+    // A copy shares the memos; writing the copy leaves the original's root alone.
+    State child = s;
+    EXPECT_EQ(child.find(kBob)->storage_memo, s.find(kBob)->storage_memo);
+    (void)child.set_storage(kBob, uint256{7}, uint256{});      // delete a slot
+    (void)child.set_storage(kBob, uint256{500}, uint256{42});  // add one
+    (void)child.set_storage(kBob, uint256{8}, uint256{9});     // modify one
+    child.finalize_transaction();
+    EXPECT_EQ(state_root(child), rebuilt_root(child));
+    EXPECT_NE(state_root(child), r0);
+    EXPECT_EQ(state_root(s), r0);
+
+    // A reverted write is re-inserted with its restored value.
+    const Hash before = state_root(child);
+    const size_t cp = child.checkpoint();
+    (void)child.set_storage(kBob, uint256{9}, uint256{999});
+    (void)child.set_storage(kAlice, uint256{1}, uint256{});
+    EXPECT_EQ(state_root(child), rebuilt_root(child));
+    child.revert(cp);
+    EXPECT_EQ(state_root(child), before);
+    EXPECT_EQ(state_root(child), rebuilt_root(child));
+
+    // Writing a value and writing it back is a no-op for the root.
+    (void)child.set_storage(kBob, uint256{10}, uint256{1});
+    (void)child.set_storage(kBob, uint256{10}, uint256{11});
+    child.finalize_transaction();
+    EXPECT_EQ(state_root(child), before);
+}
+
+}  // namespace
