@@ -6,6 +6,8 @@
 /// callbacks run there too); the RPC server runs its own threads and only touches the thread-safe Blockchain,
 /// Mempool and Gossip::broadcast_transactions.
 ///
+/// External clock (options.sim): a second thread speaks the swarm-sim clock role; see chain/node/README.md.
+///
 /// Sealing (EIP-225, wall clock): after every head change the node arms one timer for the next block. When it is
 /// this signer's turn the block is sealed at parent.timestamp + period; out of turn it waits that long plus the
 /// wiggle delay (clique::wiggle_delay_ms), and seals only if the head did not change meanwhile and the recents
@@ -14,8 +16,9 @@
 /// Exceptions: this library is an edge (files, JSON, sockets); create() catches everything and returns an Error.
 
 #include <asio.hpp>
-
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -32,6 +35,7 @@
 #include "chain/rpc/dispatcher.hpp"
 #include "chain/rpc/server.hpp"
 #include "chain/storage/chain_store.hpp"
+#include "simulator/protocol/client.hpp"
 #include "vm/base/result.hpp"
 #include "vm/crypto/secp256k1.hpp"
 
@@ -74,6 +78,21 @@ struct NodeOptions {
     uint16_t rpc_port = 0;
     /// Lines below this level are not written. Default kInfo.
     LogLevel log_level = LogLevel::kInfo;
+    /// Wall clock only: milliseconds between a head change and the in-turn seal (out-of-turn sealers add half
+    /// of it plus the wiggle scaled to it), never earlier than the genesis period allows. 0 = seal at
+    /// parent.timestamp + period. With a genesis period of 0 this gives sub-second blocks. Default 0.
+    uint64_t block_interval_ms = 0;
+    /// Serve admin_peers, admin_addPeer and admin_removePeer (geth's names; "ip:port" instead of an enode
+    /// URL), e.g. to partition and heal a test network. Default false.
+    bool admin_rpc = false;
+    /// External (lockstep) clock: the swarm-sim address. When set, the node never seals by the wall clock: it
+    /// connects as a `clock` client (simulator/protocol/PROTOCOL.md) and seals only in a slot's seal phase.
+    /// Default none (wall clock).
+    std::optional<PeerAddress> sim;
+    /// External clock: how long a seal phase waits for the slot's block (from a peer) before answering with
+    /// the head it has; when the in-turn signer is missing, the k-th signer after it seals out of turn after
+    /// k * slot_timeout_ms / (N + 1). Default 10,000 ms.
+    uint64_t slot_timeout_ms = 10'000;
 };
 
 /// A running node (see the file comment). Not copyable; the destructor stops it.
@@ -108,6 +127,14 @@ class Node {
     /// Arms the sealing timer for the block after the current head. io thread only.
     void schedule_seal();
     void try_seal(const Hash& parent);
+    void add_admin_methods();
+    /// External clock: the clock-client loop (own thread) and its answer to one Slot.
+    void run_clock();
+    void answer_slot(sim::protocol::Client& client, const sim::protocol::Slot& slot);
+    /// Runs `f` on the io thread and waits for it (false when the node is stopping). Clock thread only.
+    bool on_io(const std::function<void()>& f);
+    /// Waits until `pred()` holds (re-checked on every head change), the deadline passes or the node stops.
+    bool wait_head(const std::function<bool(const Header&)>& pred, std::chrono::steady_clock::time_point deadline);
 
     NodeOptions options_;
     std::unique_ptr<ChainStore> store_;
@@ -126,6 +153,12 @@ class Node {
     std::unique_ptr<rpc::Dispatcher> dispatcher_;
     std::unique_ptr<rpc::RpcServer> rpc_;
     std::thread io_thread_;
+    std::thread clock_thread_;
+    std::mutex head_mutex_;
+    std::condition_variable head_cv_;
+    uint64_t head_changes_ = 0;
+    /// External clock thread only: the head number reported in the last sync-phase answer.
+    std::optional<uint64_t> sync_head_number_;
     uint16_t p2p_port_ = 0;
     std::atomic<bool> stopped_{false};
     std::atomic<uint64_t> sealed_{0};

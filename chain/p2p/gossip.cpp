@@ -36,15 +36,20 @@ Hash random_node_id() {
     return h;
 }
 
-std::string short_hex(const Hash& h) { return to_hex(bytes_view(h.bytes.data(), 4)); }
+std::string short_hex(const Hash& h) {
+    return to_hex(bytes_view(h.bytes.data(), 4));
+}
 
 }  // namespace
 
 std::string_view to_string(LogLevel l) noexcept {
     switch (l) {
-        case LogLevel::kDebug: return "debug";
-        case LogLevel::kInfo: return "info";
-        case LogLevel::kWarn: return "warn";
+        case LogLevel::kDebug:
+            return "debug";
+        case LogLevel::kInfo:
+            return "info";
+        case LogLevel::kWarn:
+            return "warn";
     }
     return "unknown";
 }
@@ -105,7 +110,13 @@ std::shared_ptr<Gossip> Gossip::create(asio::io_context& io, ChainView& chain, G
 }
 
 Gossip::Gossip(asio::io_context& io, ChainView& chain, GossipConfig config, LogFn log)
-    : io_(io), chain_(chain), config_(std::move(config)), log_(std::move(log)), timer_(io), seen_(config_.seen_cache_size) {}
+    : io_(io),
+      chain_(chain),
+      config_(std::move(config)),
+      log_(std::move(log)),
+      timer_(io),
+      seen_(config_.seen_cache_size),
+      outbox_timer_(io) {}
 
 Gossip::~Gossip() = default;
 
@@ -153,6 +164,16 @@ Result<void, P2pError> Gossip::add_peer(const std::string& host, uint16_t port) 
     if (ec) return fail(P2pError::kBadAddress);
     asio::post(io_, [self = shared_from_this(), ep = tcp::endpoint(addr, port)] {
         if (self->stopped_) return;
+        for (size_t i = 0; i < self->targets_.size(); ++i) {
+            DialTarget& existing = self->targets_[i];
+            if (existing.endpoint != ep) continue;
+            if (existing.removed) {
+                existing.removed = false;
+                existing.backoff = self->config_.reconnect_initial;
+                if (!existing.connecting && existing.session == 0) self->dial(i);
+            }
+            return;
+        }
         DialTarget t;
         t.endpoint = ep;
         t.backoff = self->config_.reconnect_initial;
@@ -163,15 +184,61 @@ Result<void, P2pError> Gossip::add_peer(const std::string& host, uint16_t port) 
     return {};
 }
 
-void Gossip::broadcast_transactions(std::vector<bytes> encoded_txs) {
-    asio::post(io_, [self = shared_from_this(), txs = std::move(encoded_txs)]() mutable {
+Result<void, P2pError> Gossip::remove_peer(const std::string& host, uint16_t port) {
+    asio::error_code ec;
+    const auto addr = asio::ip::make_address(host, ec);
+    if (ec) return fail(P2pError::kBadAddress);
+    asio::post(io_, [self = shared_from_this(), ep = tcp::endpoint(addr, port)] {
         if (self->stopped_) return;
-        std::vector<std::pair<Hash, bytes>> fresh;
-        for (bytes& tx : txs) {
-            const Hash h = keccak256(tx);
-            if (self->seen_.insert(h)) fresh.emplace_back(h, std::move(tx));
+        for (DialTarget& t : self->targets_) {
+            if (t.endpoint != ep) continue;
+            t.removed = true;
+            if (auto it = self->dialing_.find(static_cast<size_t>(&t - self->targets_.data()));
+                it != self->dialing_.end()) {
+                asio::error_code ignored;
+                it->second->close(ignored);
+            }
         }
-        self->relay_transactions(fresh, 0);
+        std::vector<SessionPtr> matches;
+        const std::string remote = ep.address().to_string() + ":" + std::to_string(ep.port());
+        for (auto& [id, s] : self->sessions_) {
+            const bool by_target = s->target && self->targets_[*s->target].endpoint == ep;
+            const bool by_hello = s->handshaken && s->hello.listen_port == ep.port() &&
+                                  s->remote.rfind(ep.address().to_string() + ":", 0) == 0;
+            if (by_target || by_hello || s->remote == remote) matches.push_back(s);
+        }
+        for (const SessionPtr& s : matches)
+            self->drop(s, DisconnectReason::kRequested, "peer removed locally", LogLevel::kInfo);
+    });
+    return {};
+}
+
+void Gossip::broadcast_transactions(std::vector<bytes> encoded_txs) {
+    // Coalesce: transactions submitted within a few milliseconds leave in one Transactions frame per peer
+    // (one frame per transaction exhausts the peers' frame-rate limit at a few thousand tx/s).
+    bool first = false;
+    {
+        std::lock_guard lock(outbox_mutex_);
+        first = outbox_.empty();
+        for (bytes& tx : encoded_txs) outbox_.push_back(std::move(tx));
+    }
+    if (!first) return;
+    asio::post(io_, [self = shared_from_this()] {
+        self->outbox_timer_.expires_after(std::chrono::milliseconds(5));
+        self->outbox_timer_.async_wait([self](const asio::error_code&) {
+            std::vector<bytes> txs;
+            {
+                std::lock_guard lock(self->outbox_mutex_);
+                txs.swap(self->outbox_);
+            }
+            if (self->stopped_) return;
+            std::vector<std::pair<Hash, bytes>> fresh;
+            for (bytes& tx : txs) {
+                const Hash h = keccak256(tx);
+                if (self->seen_.insert(h)) fresh.emplace_back(h, std::move(tx));
+            }
+            self->relay_transactions(fresh, 0);
+        });
     });
 }
 
@@ -195,6 +262,7 @@ void Gossip::stop() {
         self->stopped_ = true;
         asio::error_code ec;
         self->timer_.cancel();
+        self->outbox_timer_.cancel();
         for (auto& a : self->acceptors_) a->close(ec);
         for (auto& [i, sock] : self->dialing_) sock->close(ec);
         for (auto& [id, s] : self->sessions_) {
@@ -244,7 +312,7 @@ void Gossip::on_tick() {
     }
     for (size_t i = 0; i < targets_.size(); ++i) {
         const DialTarget& t = targets_[i];
-        if (!t.connecting && t.session == 0 && now >= t.next_attempt) dial(i);
+        if (!t.removed && !t.connecting && t.session == 0 && now >= t.next_attempt) dial(i);
     }
     maybe_sync();
     schedule_tick();
@@ -273,6 +341,7 @@ void Gossip::dial(size_t target) {
         if (self->stopped_) return;
         DialTarget& t = self->targets_[target];
         t.connecting = false;
+        if (t.removed) return;
         if (ec) {
             self->log(LogLevel::kDebug, "dial " + t.endpoint.address().to_string() + ":" +
                                             std::to_string(t.endpoint.port()) + " failed: " + ec.message());
@@ -305,26 +374,25 @@ void Gossip::start_session(tcp::socket socket, bool outbound, std::optional<size
 }
 
 void Gossip::read_header(const SessionPtr& s) {
-    asio::async_read(s->socket, asio::buffer(s->header),
-                     [self = shared_from_this(), s](const asio::error_code& ec, size_t) {
-                         if (self->stopped_ || s->closed) return;
-                         if (ec) {
-                             self->drop(s, std::nullopt, "connection closed: " + ec.message(), LogLevel::kInfo);
-                             return;
-                         }
-                         auto len = parse_frame_length(bytes_view(s->header.data(), s->header.size()),
-                                                       self->config_.max_frame_bytes);
-                         if (!len) {
-                             const uint32_t raw = (uint32_t{s->header[0]} << 24) | (uint32_t{s->header[1]} << 16) |
-                                                  (uint32_t{s->header[2]} << 8) | uint32_t{s->header[3]};
-                             self->violation(s, std::string(to_string(len.error())) + " (length " +
-                                                    std::to_string(raw) + ", cap " +
-                                                    std::to_string(self->config_.max_frame_bytes) + ")");
-                             return;
-                         }
-                         s->body.resize(*len);
-                         self->read_body(s);
-                     });
+    asio::async_read(
+        s->socket, asio::buffer(s->header), [self = shared_from_this(), s](const asio::error_code& ec, size_t) {
+            if (self->stopped_ || s->closed) return;
+            if (ec) {
+                self->drop(s, std::nullopt, "connection closed: " + ec.message(), LogLevel::kInfo);
+                return;
+            }
+            auto len =
+                parse_frame_length(bytes_view(s->header.data(), s->header.size()), self->config_.max_frame_bytes);
+            if (!len) {
+                const uint32_t raw = (uint32_t{s->header[0]} << 24) | (uint32_t{s->header[1]} << 16) |
+                                     (uint32_t{s->header[2]} << 8) | uint32_t{s->header[3]};
+                self->violation(s, std::string(to_string(len.error())) + " (length " + std::to_string(raw) + ", cap " +
+                                       std::to_string(self->config_.max_frame_bytes) + ")");
+                return;
+            }
+            s->body.resize(*len);
+            self->read_body(s);
+        });
 }
 
 void Gossip::read_body(const SessionPtr& s) {
@@ -350,9 +418,8 @@ void Gossip::read_body(const SessionPtr& s) {
                          s->tokens -= kMilli;
                          auto msg = decode_body(s->body);
                          if (!msg) {
-                             const std::string type = s->body.empty()
-                                                          ? "?"
-                                                          : std::string(to_string(static_cast<MessageType>(s->body[0])));
+                             const std::string type =
+                                 s->body.empty() ? "?" : std::string(to_string(static_cast<MessageType>(s->body[0])));
                              self->violation(s, "garbage " + type + " frame: " + std::string(to_string(msg.error())));
                              return;
                          }
@@ -377,13 +444,25 @@ void Gossip::handle(const SessionPtr& s, Message&& m) {
         return;
     }
     switch (type_of(m)) {
-        case MessageType::kPing: send(s, Pong{std::get<Ping>(m).nonce}); break;
-        case MessageType::kPong: break;
-        case MessageType::kTransactions: handle_transactions(s, std::get<Transactions>(std::move(m))); break;
-        case MessageType::kNewBlock: handle_new_block(s, std::get<NewBlock>(std::move(m))); break;
-        case MessageType::kGetBlocks: handle_get_blocks(s, std::get<GetBlocks>(m)); break;
-        case MessageType::kBlocks: handle_blocks(s, std::get<Blocks>(std::move(m))); break;
-        default: break;
+        case MessageType::kPing:
+            send(s, Pong{std::get<Ping>(m).nonce});
+            break;
+        case MessageType::kPong:
+            break;
+        case MessageType::kTransactions:
+            handle_transactions(s, std::get<Transactions>(std::move(m)));
+            break;
+        case MessageType::kNewBlock:
+            handle_new_block(s, std::get<NewBlock>(std::move(m)));
+            break;
+        case MessageType::kGetBlocks:
+            handle_get_blocks(s, std::get<GetBlocks>(m));
+            break;
+        case MessageType::kBlocks:
+            handle_blocks(s, std::get<Blocks>(std::move(m)));
+            break;
+        default:
+            break;
     }
 }
 
@@ -430,8 +509,9 @@ void Gossip::handle_hello(const SessionPtr& s, const Hello& h) {
         if (!other->handshaken) continue;
         ++handshaken;
         if (other->hello.node_id == h.node_id) {
-            drop(s, DisconnectReason::kDuplicate, "already connected to node " + short_hex(h.node_id) + " as peer " +
-                                                      std::to_string(id), LogLevel::kInfo);
+            drop(s, DisconnectReason::kDuplicate,
+                 "already connected to node " + short_hex(h.node_id) + " as peer " + std::to_string(id),
+                 LogLevel::kInfo);
             return;
         }
     }
@@ -516,7 +596,7 @@ void Gossip::relay_transactions(const std::vector<std::pair<Hash, bytes>>& txs, 
 void Gossip::handle_new_block(const SessionPtr& s, NewBlock&& b) {
     const Hash h = keccak256(b.block);
     s->known.insert(h);
-    if (b.head_number > s->head_number) {
+    if (b.head_number > s->head_number || b.total_difficulty > s->total_difficulty) {
         s->head_number = b.head_number;
         s->total_difficulty = b.total_difficulty;
         s->head_hash.reset();
@@ -525,8 +605,11 @@ void Gossip::handle_new_block(const SessionPtr& s, NewBlock&& b) {
     if (!seen_.insert(h)) return;
     const ImportVerdict v = guarded_block(b.block, s->id);
     switch (v.verdict) {
-        case Verdict::kAccepted: relay_block(h, b.block, s->id); break;
-        case Verdict::kKnown: break;
+        case Verdict::kAccepted:
+            relay_block(h, b.block, s->id);
+            break;
+        case Verdict::kKnown:
+            break;
         case Verdict::kUnknownParent: {
             // Let a later flood of the same block be looked at again once its ancestors are here.
             seen_.erase(h);
@@ -535,7 +618,9 @@ void Gossip::handle_new_block(const SessionPtr& s, NewBlock&& b) {
             maybe_sync();
             break;
         }
-        case Verdict::kInvalid: violation(s, "invalid block: " + v.reason); break;
+        case Verdict::kInvalid:
+            violation(s, "invalid block: " + v.reason);
+            break;
     }
 }
 
@@ -614,6 +699,7 @@ void Gossip::handle_blocks(const SessionPtr& s, Blocks&& b) {
         // Nothing new: the peer has no more than we do, whatever it announced.
         s->backstep = 0;
         s->head_number = std::min(s->head_number, ours.number);
+        s->total_difficulty = std::min(s->total_difficulty, ours.total_difficulty);
         s->head_hash.reset();
     } else {
         s->backstep = 0;
@@ -636,12 +722,20 @@ void Gossip::maybe_sync() {
     const ChainHead ours = chain_.head();
     for (auto& [id, s] : sessions_) {
         if (!s->handshaken || s->closed) continue;
-        const bool ahead = s->head_number > ours.number && !(s->head_hash && chain_.has_block(*s->head_hash));
+        // Fork choice is by total difficulty first (EIP-3436), so a peer whose unknown head is not longer can
+        // still hold the better branch: after a partition two halves may end at equal difficulty, and the lower
+        // number wins the tie. Fetch such a head too, or the halves never learn of each other's branch.
+        const bool unknown = !(s->head_hash && chain_.has_block(*s->head_hash));
+        const bool ahead = unknown && (s->head_number > ours.number || s->total_difficulty > ours.total_difficulty ||
+                                       (s->head_hash && s->total_difficulty == ours.total_difficulty));
         if (!ahead && s->backstep == 0) continue;
-        if (!best || s->head_number > best->head_number) best = s;
+        if (!best || s->total_difficulty > best->total_difficulty ||
+            (s->total_difficulty == best->total_difficulty && s->head_number > best->head_number))
+            best = s;
     }
     if (!best) return;
-    const uint64_t next = ours.number + 1;
+    // A peer head at or below ours: start at its number (its parent may be our common ancestor).
+    const uint64_t next = std::max<uint64_t>(1, std::min(ours.number + 1, best->head_number));
     const uint64_t from = next > best->backstep ? next - best->backstep : 1;
     request_blocks(best, std::max<uint64_t>(from, 1));
 }
@@ -656,7 +750,9 @@ void Gossip::request_blocks(const SessionPtr& s, uint64_t from) {
     send(s, GetBlocks{from, count});
 }
 
-void Gossip::send(const SessionPtr& s, const Message& m) { send_frame(s, encode_frame(m)); }
+void Gossip::send(const SessionPtr& s, const Message& m) {
+    send_frame(s, encode_frame(m));
+}
 
 void Gossip::send_frame(const SessionPtr& s, bytes frame) {
     if (s->closed) return;

@@ -10,6 +10,7 @@
 /// Exceptions: Asio is used through its error_code overloads; exceptions thrown by ChainView or the log
 /// callback are caught at the handler boundary, logged, and treated as an ignored message.
 
+#include <asio.hpp>
 #include <atomic>
 #include <chrono>
 #include <cstddef>
@@ -23,8 +24,6 @@
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <asio.hpp>
 
 #include "chain/p2p/messages.hpp"
 #include "chain/p2p/seen_cache.hpp"
@@ -143,8 +142,15 @@ class Gossip : public std::enable_shared_from_this<Gossip> {
     Result<uint16_t, P2pError> listen(const std::string& host, uint16_t port);
 
     /// Keeps an outgoing connection to host:port (an IP address), redialing with backoff after failures and
-    /// drops until stop(). Returns kBadAddress for a host that is not an IP address. Thread-safe.
+    /// drops until stop() or remove_peer(). Adding a known target again is a no-op (or re-enables it after
+    /// remove_peer()). Returns kBadAddress for a host that is not an IP address. Thread-safe.
     Result<void, P2pError> add_peer(const std::string& host, uint16_t port);
+
+    /// Stops keeping host:port connected: forgets the add_peer() target (no more redials) and closes every
+    /// session with that address, outbound or inbound (an inbound peer is matched by the listen port of its
+    /// Hello). Returns kBadAddress for a host that is not an IP address; an unknown target is not an error.
+    /// Thread-safe.
+    Result<void, P2pError> remove_peer(const std::string& host, uint16_t port);
 
     /// Floods locally created transactions (each its canonical encoding) to every peer. Thread-safe.
     void broadcast_transactions(std::vector<bytes> encoded_txs);
@@ -169,7 +175,8 @@ class Gossip : public std::enable_shared_from_this<Gossip> {
         std::chrono::milliseconds backoff{0};
         std::chrono::steady_clock::time_point next_attempt{};
         bool connecting = false;
-        PeerId session = 0;  ///< 0 when not connected
+        bool removed = false;  ///< remove_peer(): never redialed again
+        PeerId session = 0;    ///< 0 when not connected
     };
     using Clock = std::chrono::steady_clock;
     using SessionPtr = std::shared_ptr<Session>;
@@ -224,6 +231,11 @@ class Gossip : public std::enable_shared_from_this<Gossip> {
 
     mutable std::mutex snapshot_mutex_;
     std::vector<PeerInfo> snapshot_;
+
+    /// Local transactions waiting for the next flush (broadcast_transactions coalesces them into few frames).
+    std::mutex outbox_mutex_;
+    std::vector<bytes> outbox_;
+    asio::steady_timer outbox_timer_;
 };
 
 }  // namespace swarm::chain::p2p

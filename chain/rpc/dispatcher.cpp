@@ -7,9 +7,11 @@
 #include <utility>
 #include <vector>
 
+#include "chain/execution/sender_cache.hpp"
 #include "chain/execution/transition.hpp"
 #include "chain/rpc/call.hpp"
 #include "chain/rpc/encode.hpp"
+#include "vm/crypto/keccak.hpp"
 
 #ifndef SWARM_VERSION
 #define SWARM_VERSION "0.0.0"
@@ -497,7 +499,8 @@ class Methods {
             throw_error(kServerError, "invalid chain id: have " + std::to_string(*tx->chain_id) + ", want " +
                                           std::to_string(chain_id));
         if (auto c = check_transaction(*tx, chain_id); !c) throw_error(kServerError, std::string(to_string(c.error())));
-        if (auto s = recover_sender(*tx); !s)
+        // Through the shared memo: the mempool's admission then does not recover the sender a second time.
+        if (auto s = SenderCache::global().recover(*tx, keccak256(raw)); !s)
             throw_error(kServerError, "invalid sender: " + std::string(to_string(s.error())));
         if (d.submitter_ == nullptr) throw_error(kServerError, "transaction pool unavailable");
         auto h = d.submitter_->submit(*tx, raw);
@@ -697,7 +700,20 @@ class Methods {
         const auto& t = table();
         const auto it = t.find(method);
         json response;
-        if (it == t.end()) {
+        const auto extra = it == t.end() ? d.extra_.find(method) : d.extra_.end();
+        if (extra != d.extra_.end()) {
+            auto r = extra->second(params.dump());
+            if (!r) {
+                const bool bad_params = r.error().rfind("invalid params", 0) == 0;
+                response = error_response(id, bad_params ? kInvalidParams : kServerError, r.error());
+            } else {
+                json result = json::parse(*r, nullptr, false);
+                if (result.is_discarded())
+                    response = error_response(id, kInternalError, "internal error");
+                else
+                    response = {{"jsonrpc", "2.0"}, {"id", id}, {"result", std::move(result)}};
+            }
+        } else if (it == t.end()) {
             response = error_response(id, kMethodNotFound, "the method " + method + " does not exist/is not available");
         } else {
             try {
@@ -720,6 +736,10 @@ class Methods {
 Dispatcher::Dispatcher(const Blockchain& chain, TxSubmitter* submitter, DispatcherOptions options)
     : chain_(chain), submitter_(submitter), options_(std::move(options)) {
     if (options_.client_version.empty()) options_.client_version = std::string("swarmchain/") + SWARM_VERSION;
+}
+
+void Dispatcher::add_method(std::string name, ExtraMethod method) {
+    extra_[std::move(name)] = std::move(method);
 }
 
 void Dispatcher::set_peer_count(std::function<size_t()> peer_count) {

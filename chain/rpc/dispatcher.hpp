@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -68,6 +69,14 @@ class Dispatcher {
     /// Sets the source of net_peerCount (0 without one). Call before serving requests.
     void set_peer_count(std::function<size_t()> peer_count);
 
+    /// A method served besides the built-in table (e.g. the node's admin_* methods). It gets the params
+    /// array as JSON text and returns the result as JSON text, or an error message (answered with -32602
+    /// when it starts with "invalid params", else -32000). Must be thread-safe and must not throw.
+    using ExtraMethod = std::function<Result<std::string, std::string>(const std::string& params_json)>;
+
+    /// Adds (or replaces) an extra method; built-in names cannot be overridden. Call before serving requests.
+    void add_method(std::string name, ExtraMethod method);
+
     /// Handles one request body: a request object or a batch array. Returns the response body (an object or
     /// array), or an empty string when nothing must be answered (only notifications). Never throws.
     std::string handle(std::string_view request_body) const noexcept;
@@ -80,6 +89,7 @@ class Dispatcher {
     TxSubmitter* submitter_;
     DispatcherOptions options_;
     std::function<size_t()> peer_count_;
+    std::map<std::string, ExtraMethod, std::less<>> extra_;
 
     friend class Methods;
 };

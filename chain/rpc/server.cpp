@@ -2,7 +2,9 @@
 
 #include <httplib.h>
 
+#include <chrono>
 #include <exception>
+#include <thread>
 
 namespace swarm::chain::rpc {
 
@@ -29,6 +31,15 @@ Result<void> RpcServer::start() {
     try {
         auto server = std::make_unique<httplib::Server>();
         server->set_payload_max_length(options_.max_body_bytes);
+        // Headers and body go out in separate writes: without TCP_NODELAY, Nagle plus the client's delayed
+        // ACK stall every keep-alive answer by ~40 ms.
+        server->set_tcp_nodelay(true);
+        // cpp-httplib's default sets SO_REUSEPORT, which lets a second process bind a port a running node
+        // serves on (and steal half its connections). SO_REUSEADDR alone still allows a quick restart.
+        server->set_socket_options([](socket_t sock) {
+            int yes = 1;
+            setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, reinterpret_cast<const void*>(&yes), sizeof yes);
+        });
         const std::string cors = options_.cors_origin;
         server->Post("/", [this, cors](const httplib::Request& req, httplib::Response& res) {
             add_cors(res, cors);
@@ -65,6 +76,11 @@ Result<void> RpcServer::start() {
         server_ = std::move(server);
         httplib::Server* raw = server_.get();
         thread_ = std::thread([raw] { raw->listen_after_bind(); });
+        // httplib's stop() is a no-op until the accept loop runs, so a stop() right after start() would leave
+        // the thread listening forever: return only once it runs.
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+        while (!raw->is_running() && std::chrono::steady_clock::now() < deadline)
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
         return {};
     } catch (const std::exception& e) {
         return fail_msg(std::string("rpc: ") + e.what());

@@ -22,7 +22,9 @@ using asio::ip::tcp;
 
 constexpr uint64_t kChainId = 1337;
 
-bytes to_b(std::string_view s) { return bytes(as_bytes(s)); }
+bytes to_b(std::string_view s) {
+    return bytes(as_bytes(s));
+}
 
 /// A test block: rlp([number, parent_hash, tag]); its hash is keccak of the encoding.
 bytes make_block(uint64_t number, const Hash& parent, std::string_view tag) {
@@ -544,6 +546,22 @@ TEST(GossipApiTest, BadAddressesAreErrors) {
     EXPECT_EQ(g->listen("127.0.0.1", *p).error(), P2pError::kBindFailed);
     g->stop();
     io.run_for(1s);
+}
+
+TEST(GossipTest, RemovePeerDisconnectsStopsRedialingAndAddPeerRestores) {
+    Node a, b;
+    b.connect_to(a);
+    ASSERT_TRUE(eventually([&] { return a.peer_count() == 1 && b.peer_count() == 1; }));
+    ASSERT_TRUE(b.gossip->remove_peer("127.0.0.1", a.port).has_value());
+    ASSERT_TRUE(eventually([&] { return a.peer_count() == 0 && b.peer_count() == 0; })) << b.all_logs();
+    // The backoff is at most 200 ms here: a removed target would have been redialed by now.
+    std::this_thread::sleep_for(400ms);
+    EXPECT_EQ(b.peer_count(), 0u);
+    EXPECT_EQ(a.peer_count(), 0u);
+    EXPECT_TRUE(b.logged("peer removed locally"));
+    EXPECT_FALSE(b.gossip->remove_peer("not-an-ip", a.port).has_value());
+    b.connect_to(a);
+    EXPECT_TRUE(eventually([&] { return a.peer_count() == 1 && b.peer_count() == 1; })) << b.all_logs();
 }
 
 }  // namespace

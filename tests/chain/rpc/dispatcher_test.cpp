@@ -26,6 +26,22 @@ TEST_F(RpcChainTest, ChainIdentityMethods) {
     EXPECT_EQ(result("clique_getSigners"), json::array({signer.address().hex()}));
 }
 
+TEST_F(RpcChainTest, ExtraMethodsAreServedWithErrorCodes) {
+    dispatcher->add_method("admin_echo", [](const std::string& params) -> Result<std::string, std::string> {
+        if (params == "[]") return fail(std::string("invalid params: expected one value"));
+        if (params == "[\"boom\"]") return fail(std::string("it failed"));
+        return params;
+    });
+    // A built-in method cannot be replaced.
+    dispatcher->add_method(
+        "eth_chainId", [](const std::string&) -> Result<std::string, std::string> { return std::string("\"0x0\""); });
+    EXPECT_EQ(result("admin_echo", {1, "a"}), json::array({1, "a"}));
+    EXPECT_EQ(error_code("admin_echo"), -32602);
+    EXPECT_EQ(error_code("admin_echo", {"boom"}), -32000);
+    EXPECT_EQ(result("eth_chainId"), "0x539");
+    EXPECT_EQ(error_code("admin_other"), -32601);
+}
+
 TEST_F(RpcChainTest, BlockHasGethShape) {
     const json b = result("eth_getBlockByNumber", {"0x1", false});
     for (const char* key : {"hash",

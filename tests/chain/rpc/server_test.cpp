@@ -48,5 +48,15 @@ TEST_F(RpcChainTest, ServesJsonRpcOverLoopbackHttp) {
     server.stop();  // idempotent
 }
 
+TEST_F(RpcChainTest, ABusyPortIsNotSharedWithASecondServer) {
+    RpcServer first(*dispatcher, RpcServerOptions{});
+    ASSERT_TRUE(first.start().has_value());
+    RpcServerOptions same;
+    same.port = first.port();
+    RpcServer second(*dispatcher, same);
+    EXPECT_FALSE(second.start().has_value()) << "port " << same.port << " was bound twice";
+    first.stop();
+}
+
 }  // namespace
 }  // namespace swarm::chain::rpc::testing
