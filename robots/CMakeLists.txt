@@ -2,7 +2,7 @@
 # Everything stays deterministic given a seed (robots/common/rng.hpp).
 find_package(Eigen3 REQUIRED NO_MODULE)
 
-foreach(sub common slam behaviour navigation client controller)
+foreach(sub common slam behaviour navigation client controller runtime)
     if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
         add_subdirectory(${sub})
     endif()

@@ -13,3 +13,9 @@ swarm_test(NAME robots_controller_test SOURCES metrics_test.cpp robot_core_test.
 # Per-tick CPU time of EKF + FSM + navigation for a robot with 10 landmarks and 1,000 GRF points (issue 7:
 # at most 0.5 ms per tick).
 swarm_benchmark(NAME robot_bench SOURCES robot_bench.cpp mini_world.cpp DEPS swarm::robots::controller)
+
+# The chain client (JSON-RPC, signing, report tracking, restarts, reorgs) against an in-memory fake node: no ports.
+swarm_test(NAME robots_client_test SOURCES chain_client_test.cpp fake_node.cpp
+    DEPS swarm::robots::client TIMEOUT 60)
+# The swarm-robot wiring: scenario -> configuration, reward model, W-MSR belief directory, key files, outputs.
+swarm_test(NAME robots_runtime_test SOURCES runtime_test.cpp DEPS swarm::robots::runtime TIMEOUT 60)
