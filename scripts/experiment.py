@@ -1,0 +1,546 @@
+#!/usr/bin/python3
+"""Repeats a swarmchain scenario over seeds and variants, aggregates the paper's metrics, plots them and writes a
+Markdown report that puts each measured figure beside the paper's.
+
+    scripts/experiment.py EXPERIMENT.json [--reps R] [--jobs J] [--out DIR] [--swarm BIN] [--analyse-only]
+
+`swarm experiment` runs this script. An experiment file (scenarios/experiments/*.json) names a scenario, a base
+seed, variants (each a JSON merge patch applied to the scenario) and the analyses to run; its "paper" object holds
+the paper's figures the report compares against. Run r of a variant uses seed (seed + r), so every variant sees the
+same worlds. Runs whose summary.json exists are not repeated (an interrupted experiment resumes).
+
+Uses the system interpreter (/usr/bin/python3) so that Debian's python3-matplotlib and python3-numpy are found.
+"""
+
+import argparse
+import concurrent.futures
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+
+
+class ExperimentError(Exception):
+    """A problem with the experiment file, a run or its outputs; main() prints it and exits 2."""
+
+
+# ---- the experiment file ----------------------------------------------------------------------------------------
+
+def merge_patch(target, patch):
+    """RFC 7386 JSON merge patch: objects merge recursively, null deletes, anything else replaces."""
+    if not isinstance(patch, dict):
+        return patch
+    out = dict(target) if isinstance(target, dict) else {}
+    for key, value in patch.items():
+        if value is None:
+            out.pop(key, None)
+        else:
+            out[key] = merge_patch(out.get(key), value)
+    return out
+
+
+def load_experiment(path):
+    try:
+        with open(path) as f:
+            exp = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        raise ExperimentError(f"{path}: {e}")
+    known = {"name", "description", "scenario", "seed", "reps", "variants", "analyses", "paper"}
+    unknown = sorted(set(exp) - known)
+    if unknown:
+        raise ExperimentError(f"{path}: unknown field {unknown[0]} (known fields: {', '.join(sorted(known))})")
+    for field in ("name", "scenario", "variants"):
+        if field not in exp:
+            raise ExperimentError(f"{path}: missing field {field}")
+    if not isinstance(exp["variants"], list) or not exp["variants"]:
+        raise ExperimentError(f"{path}: variants: expected a non-empty array")
+    names = set()
+    for i, v in enumerate(exp["variants"]):
+        if not isinstance(v, dict) or "name" not in v:
+            raise ExperimentError(f"{path}: variants[{i}]: expected an object with a name")
+        if v["name"] in names:
+            raise ExperimentError(f"{path}: variants[{i}]: duplicate name {v['name']}")
+        names.add(v["name"])
+    scenario_path = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(path)), exp["scenario"]))
+    try:
+        with open(scenario_path) as f:
+            exp["_scenario"] = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        raise ExperimentError(f"{path}: scenario {scenario_path}: {e}")
+    exp.setdefault("seed", 1)
+    exp.setdefault("reps", 20)
+    exp.setdefault("analyses", [])
+    exp.setdefault("paper", {})
+    return exp
+
+
+# ---- running ----------------------------------------------------------------------------------------------------
+
+def find_swarm(explicit):
+    candidates = [explicit] if explicit else []
+    candidates += [os.path.join(REPO, "build", "chain", "launcher", "swarm"), shutil.which("swarm")]
+    for c in candidates:
+        if c and os.path.isfile(c) and os.access(c, os.X_OK):
+            return c
+    raise ExperimentError("cannot find the swarm binary (build it with scripts/build, or pass --swarm)")
+
+
+def run_all(exp, out, reps, jobs, swarm, mode):
+    os.makedirs(os.path.join(out, "scenarios"), exist_ok=True)
+    todo = []
+    for v in exp["variants"]:
+        scenario = merge_patch(exp["_scenario"], v.get("overrides", {}))
+        scenario["name"] = f"{exp['name']}-{v['name']}"
+        spath = os.path.join(out, "scenarios", f"{v['name']}.json")
+        with open(spath, "w") as f:
+            json.dump(scenario, f, indent=2)
+        for r in range(reps):
+            rdir = os.path.join(out, "runs", v["name"], f"rep-{r:02d}")
+            if not os.path.exists(os.path.join(rdir, "summary.json")):
+                todo.append((v["name"], r, exp["seed"] + r, spath, rdir))
+    total = len(exp["variants"]) * reps
+    done = total - len(todo)
+    failed = []
+    lock = threading.Lock()
+    started = time.monotonic()
+
+    def progress():
+        elapsed = time.monotonic() - started
+        finished_now = done - (total - len(todo))
+        eta = (elapsed / finished_now * (total - done)) if finished_now else float("nan")
+        eta_text = f"{eta / 60:.1f} min" if math.isfinite(eta) else "?"
+        sys.stderr.write(f"\r[{done}/{total}] runs done, {len(failed)} failed, {elapsed / 60:.1f} min, eta {eta_text}   ")
+        sys.stderr.flush()
+
+    def one(item):
+        nonlocal done
+        name, rep, seed, spath, rdir = item
+        if os.path.isdir(rdir):
+            shutil.rmtree(rdir)
+        os.makedirs(os.path.dirname(rdir), exist_ok=True)
+        log = rdir + ".log"
+        with open(log, "w") as lf:
+            rc = subprocess.call([swarm, "run", spath, "--seed", str(seed), "--out", rdir, "--mode", mode],
+                                 stdout=lf, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        with lock:
+            done += 1
+            if rc != 0:
+                failed.append(f"{name} rep {rep} (seed {seed}): exit {rc}, see {log}")
+            progress()
+
+    progress()
+    with concurrent.futures.ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        list(pool.map(one, todo))
+    sys.stderr.write("\n")
+    for f in failed:
+        sys.stderr.write(f"failed: {f}\n")
+    return failed
+
+
+# ---- reading one run --------------------------------------------------------------------------------------------
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def robot_types(scenario):
+    robots = scenario.get("robots", {})
+    ld, hd, mal = robots.get("low_drift", 10), robots.get("high_drift", 5), robots.get("malicious", 0)
+    return ["low_drift"] * ld + ["high_drift"] * hd + ["malicious"] * mal
+
+
+def robot_file(rdir, robot, table):
+    """The CSV `table` (ticks, reports, rewards) of one robot, in either layout swarm run may use."""
+    for candidate in (os.path.join(rdir, "robots", f"robot-{robot}", f"{table}.csv"),
+                      os.path.join(rdir, f"robot-{robot}", f"{table}.csv"),
+                      os.path.join(rdir, "metrics", f"robot-{robot}-{table}.csv"),
+                      os.path.join(rdir, f"robot-{robot}-{table}.csv")):
+        if os.path.exists(candidate):
+            return candidate
+    return None
+
+
+def truth_landmarks(rdir):
+    """Landmark lifetimes from the ground truth: a list of (id, index, x_m, y_m, placed_tick, removed_tick), plus
+    the confirmation ticks the simulator recorded, and the tick rate's time base (ms per tick)."""
+    path = os.path.join(rdir, "truth.csv")
+    if not os.path.exists(path):
+        raise ExperimentError(f"{rdir}: no truth.csv")
+    alive, lifetimes, confirmed = {}, [], []
+    ms_per_tick = None
+    for row in read_csv(path):
+        tick = int(row["tick"])
+        if ms_per_tick is None and tick > 0:
+            ms_per_tick = int(row["time_ms"]) / tick
+        rec = row["record"]
+        if rec in ("landmark", "landmark_placed"):
+            lid = int(row["id"])
+            if lid not in alive:
+                alive[lid] = [lid, int(row["index"]), float(row["x_m"]), float(row["y_m"]), tick, None]
+        elif rec == "landmark_removed":
+            lid = int(row["id"])
+            if lid in alive:
+                alive[lid][5] = tick
+                lifetimes.append(tuple(alive.pop(lid)))
+        elif rec == "landmark_confirmed":
+            confirmed.append((tick, int(row["id"]), int(row["index"])))
+    lifetimes += [tuple(v) for v in alive.values()]
+    return lifetimes, confirmed, ms_per_tick or 100.0
+
+
+def chain_confirmations(summary, ticks_per_block):
+    """LandmarkConfirmed of the chain as (tick, x_m, y_m, error_m or None), from summary.json's "confirmations"
+    (the launcher's error is the distance to the true landmark it matched; None when it matched none)."""
+    out = []
+    for c in summary.get("confirmations", []):
+        err = c.get("error_m")
+        out.append((int(c["block"]) * ticks_per_block, float(c["x_m"]), float(c["y_m"]),
+                    float(err) if err is not None and err >= 0 else None))
+    return out
+
+
+def nearest_error(lifetimes, tick, x, y):
+    best = math.inf
+    for (_lid, _k, lx, ly, placed, removed) in lifetimes:
+        if placed <= tick and (removed is None or removed >= tick):
+            best = min(best, math.hypot(lx - x, ly - y))
+    return best
+
+
+def load_run(rdir, scenario):
+    try:
+        with open(os.path.join(rdir, "summary.json")) as f:
+            summary = json.load(f)
+    except (OSError, json.JSONDecodeError) as e:
+        raise ExperimentError(f"{rdir}: {e}")
+    run = {"dir": rdir, "summary": summary, "scenario": scenario, "types": robot_types(scenario)}
+    run["lifetimes"], run["sim_confirmed"], run["ms_per_tick"] = truth_landmarks(rdir)
+    run["ticks"], run["reports"] = {}, {}
+    for i in range(len(run["types"])):
+        t = robot_file(rdir, i, "ticks")
+        r = robot_file(rdir, i, "reports")
+        if t:
+            run["ticks"][i] = read_csv(t)
+        if r:
+            run["reports"][i] = read_csv(r)
+    t = scenario.get("time", {})
+    ticks_per_block = t.get("block_period_ms", 2000) * t.get("tick_rate_hz", 10) // 1000
+    run["confirmations"] = chain_confirmations(summary, ticks_per_block)
+    return run
+
+
+# ---- metrics ----------------------------------------------------------------------------------------------------
+
+def task_selection(run):
+    """Per robot type: the share of its task choices that were landmark localization (first attempts only)."""
+    counts = {}
+    for i, rows in run["reports"].items():
+        kind = run["types"][i]
+        c = counts.setdefault(kind, [0, 0])
+        for row in rows:
+            if int(row.get("attempt", 0) or 0) > 0:
+                continue
+            c[0 if row.get("chosen_task", row["task"]) == "landmark" else 1] += 1
+    return {k: (v[0] / (v[0] + v[1]) if v[0] + v[1] else float("nan")) for k, v in counts.items()}
+
+
+def series_by_type(run, column, every=50):
+    """Mean of a tick column per robot type, sampled every `every` ticks: {type: (ticks, values)}."""
+    out = {}
+    for kind in sorted(set(run["types"])):
+        ids = [i for i, k in enumerate(run["types"]) if k == kind and i in run["ticks"]]
+        if not ids:
+            continue
+        n = min(len(run["ticks"][i]) for i in ids)
+        ticks, values = [], []
+        for j in range(0, n, every):
+            vals = [float(run["ticks"][i][j][column]) for i in ids]
+            vals = [v for v in vals if math.isfinite(v)]
+            ticks.append(int(run["ticks"][ids[0]][j]["tick"]))
+            values.append(sum(vals) / len(vals) if vals else float("nan"))
+        out[kind] = (np.array(ticks), np.array(values))
+    return out
+
+
+def consensus_errors(run):
+    """Distance from each confirmed landmark to the nearest true landmark alive at that tick, in order."""
+    return [e if e is not None else nearest_error(run["lifetimes"], t, x, y)
+            for (t, x, y, e) in run["confirmations"]]
+
+
+def discovery_times(run):
+    """(time to discovery, time to confirmation) in seconds: the tick at which every initial landmark index has a
+    landmark report within its visible range, and the tick at which every index was confirmed; NaN if never."""
+    visible = run["scenario"].get("landmarks", {}).get("visible_range_m", 0.4)
+    first = [lt for lt in run["lifetimes"] if lt[4] == 0]
+    found = {}
+    for rows in run["reports"].values():
+        for row in rows:
+            if row["task"] != "landmark":
+                continue
+            tick, x, y = int(row["tick"]), int(row["x_um"]) / 1e6, int(row["y_um"]) / 1e6
+            for (lid, k, lx, ly, placed, removed) in first:
+                if math.hypot(lx - x, ly - y) <= visible and (k not in found or tick < found[k]):
+                    found[k] = tick
+    conf = {}
+    for (tick, _lid, k) in run["sim_confirmed"]:
+        conf.setdefault(k, tick)
+    s = run["ms_per_tick"] / 1000.0
+    n = len(first)
+    disc = max(found.values()) * s if len(found) == n and n else float("nan")
+    confirm = max(conf.values()) * s if len(conf) >= n and n else float("nan")
+    return disc, confirm
+
+
+def final_balance_share(run, kind):
+    """The final balance of robots of `kind` as a share of their initial balance (mean over those robots)."""
+    shares = []
+    for i, k in enumerate(run["types"]):
+        rows = run["ticks"].get(i)
+        if k != kind or not rows:
+            continue
+        values = [float(r["balance"]) for r in rows if math.isfinite(float(r["balance"]))]
+        if values and values[0] > 0:
+            shares.append(values[-1] / values[0])
+    return sum(shares) / len(shares) if shares else float("nan")
+
+
+# ---- aggregation ------------------------------------------------------------------------------------------------
+
+def stats(values):
+    v = np.array([x for x in values if math.isfinite(x)], dtype=float)
+    if v.size == 0:
+        return {"n": 0, "mean": float("nan"), "std": float("nan"), "p5": float("nan"), "p95": float("nan")}
+    return {"n": int(v.size), "mean": float(v.mean()), "std": float(v.std(ddof=1)) if v.size > 1 else 0.0,
+            "p5": float(np.percentile(v, 5)), "p95": float(np.percentile(v, 95))}
+
+
+def finite(value):
+    """`value` with every NaN or infinity replaced by null, so results.json is strict JSON."""
+    if isinstance(value, dict):
+        return {k: finite(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [finite(v) for v in value]
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    return value
+
+
+def analyse(exp, out, reps):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    runs = {}
+    for v in exp["variants"]:
+        runs[v["name"]] = []
+        scenario = merge_patch(exp["_scenario"], v.get("overrides", {}))
+        for r in range(reps):
+            rdir = os.path.join(out, "runs", v["name"], f"rep-{r:02d}")
+            if os.path.exists(os.path.join(rdir, "summary.json")):
+                runs[v["name"]].append(load_run(rdir, scenario))
+    results = {"experiment": exp["name"], "reps": reps, "variants": {}}
+    for name, rs in runs.items():
+        res = {"runs": len(rs)}
+        if "task_selection" in exp["analyses"]:
+            per = [task_selection(r) for r in rs]
+            res["landmark_choice_share"] = {k: stats([p.get(k, float("nan")) for p in per])
+                                            for k in sorted({k for p in per for k in p})}
+        if "consensus_error" in exp["analyses"]:
+            after = exp["paper"].get("consensus_error", {}).get("after_confirmation", 10)
+            errs = [consensus_errors(r) for r in rs]
+            res["confirmations"] = stats([len(e) for e in errs])
+            res["error_after_nth_m"] = stats([float(np.mean(e[after:])) if len(e) > after else float("nan")
+                                              for e in errs])
+            res["error_all_m"] = stats([float(np.mean(e)) if e else float("nan") for e in errs])
+        if "balances" in exp["analyses"]:
+            res["final_balance_share"] = {k: stats([final_balance_share(r, k) for r in rs])
+                                          for k in sorted({t for r in rs for t in r["types"]})}
+        if "discovery" in exp["analyses"]:
+            times = [discovery_times(r) for r in rs]
+            res["time_to_discovery_s"] = stats([t[0] for t in times])
+            res["time_to_confirmation_s"] = stats([t[1] for t in times])
+        results["variants"][name] = res
+    with open(os.path.join(out, "results.json"), "w") as f:
+        json.dump(finite(results), f, indent=2, allow_nan=False)
+
+    plots = []
+    for column, label in (("q_landmark", "Q landmark localization"), ("q_free_space", "Q free space"),
+                          ("balance", "balance (tokens)")):
+        wanted = {"q_landmark": "q_values", "q_free_space": "q_values", "balance": "balances"}[column]
+        if wanted not in exp["analyses"]:
+            continue
+        fig, ax = plt.subplots(figsize=(7, 4))
+        for name, rs in runs.items():
+            per_type = {}
+            for r in rs:
+                for kind, (t, vals) in series_by_type(r, column).items():
+                    per_type.setdefault(kind, []).append((t, vals))
+            for kind, curves in sorted(per_type.items()):
+                n = min(len(c[0]) for c in curves)
+                if n == 0:
+                    continue
+                t = curves[0][0][:n] * exp["_scenario"].get("time", {}).get("tick_rate_hz", 10) ** -1
+                m = np.array([c[1][:n] for c in curves])
+                mean = np.nanmean(m, axis=0)
+                lo, hi = np.nanpercentile(m, 5, axis=0), np.nanpercentile(m, 95, axis=0)
+                ax.plot(t, mean, label=f"{name}-{kind}")
+                ax.fill_between(t, lo, hi, alpha=0.2)
+        ax.set_xlabel("simulated time (s)")
+        ax.set_ylabel(label)
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        png = f"{column}.png"
+        fig.savefig(os.path.join(out, png), dpi=120)
+        plt.close(fig)
+        plots.append(png)
+    if "consensus_error" in exp["analyses"]:
+        fig, ax = plt.subplots(figsize=(7, 4))
+        data = [[e for r in rs for e in consensus_errors(r)] for rs in runs.values()]
+        ax.boxplot(data, labels=list(runs.keys()), showfliers=False)
+        ax.set_ylabel("consensus error (m)")
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "consensus_error.png"), dpi=120)
+        plt.close(fig)
+        plots.append("consensus_error.png")
+    if "discovery" in exp["analyses"]:
+        fig, ax = plt.subplots(figsize=(7, 4))
+        names = list(runs.keys())
+        disc = [results["variants"][n]["time_to_discovery_s"]["mean"] for n in names]
+        conf = [results["variants"][n]["time_to_confirmation_s"]["mean"] for n in names]
+        x = np.arange(len(names))
+        ax.bar(x - 0.2, disc, 0.4, label="discovery")
+        ax.bar(x + 0.2, conf, 0.4, label="confirmation")
+        ax.set_xticks(x, names)
+        ax.set_ylabel("time (s)")
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "discovery.png"), dpi=120)
+        plt.close(fig)
+        plots.append("discovery.png")
+    write_report(exp, out, results, plots)
+    return results
+
+
+def fmt(s, scale=1.0, unit=""):
+    if not s or s.get("n", 0) == 0:
+        return "no data"
+    return f"{s['mean'] * scale:.3g}{unit} ± {s['std'] * scale:.2g} (n={s['n']})"
+
+
+def comparisons(exp, results):
+    """Rows (what, paper, measured, verdict) for the report."""
+    rows, v, paper = [], results["variants"], exp["paper"]
+    ts = paper.get("task_selection")
+    if ts and ts["variant"] in v and "landmark_choice_share" in v[ts["variant"]]:
+        share = v[ts["variant"]]["landmark_choice_share"]
+        ld, hd = share.get("low_drift"), share.get("high_drift")
+        if ld:
+            rows.append(("low-drift robots choosing landmark localization", f"{ts['low_drift_landmark']:.1%}",
+                         fmt(ld, 100, "%"), "agrees" if ld["mean"] >= 0.8 else "differs"))
+        if hd:
+            free = {**hd, "mean": 1 - hd["mean"]}
+            rows.append(("high-drift robots choosing free space", f"{ts['high_drift_free_space']:.1%}",
+                         fmt(free, 100, "%"), "agrees" if free["mean"] >= 0.8 else "differs"))
+    ce = paper.get("consensus_error")
+    if ce and "better" in ce and ce["better"] in v and ce["worse"] in v:
+        b, w = v[ce["better"]].get("error_after_nth_m"), v[ce["worse"]].get("error_after_nth_m")
+        if b and w and b["n"] and w["n"]:
+            red = 1 - b["mean"] / w["mean"]
+            rows.append((f"error after the {ce['after_confirmation']}th confirmation, {ce['better']} vs {ce['worse']}",
+                         f"{ce['reduction']:.1%} lower", f"{red:.1%} lower ({fmt(b, 100, ' cm')} vs {fmt(w, 100, ' cm')})",
+                         "agrees" if red >= 0.2 else "differs"))
+    if ce and "same" in ce:
+        a, c = (v.get(n, {}).get("error_all_m") for n in ce["same"])
+        if a and c and a["n"] and c["n"]:
+            inside = c["p5"] <= a["mean"] <= c["p95"]
+            rows.append(("error with the malicious robot vs without", "similar",
+                         f"{fmt(a, 100, ' cm')} vs {fmt(c, 100, ' cm')}", "agrees" if inside else "differs"))
+    md = paper.get("malicious_drain")
+    if md and md["variant"] in v and "final_balance_share" in v[md["variant"]]:
+        s = v[md["variant"]]["final_balance_share"].get("malicious")
+        if s:
+            rows.append(("malicious robot's final balance / initial", "depleted", fmt(s, 100, "%"),
+                         "agrees" if s["mean"] < md["final_share_below"] else "differs"))
+    d = paper.get("discovery")
+    if d and d["better"] in v and d["worse"] in v:
+        for key, label, target in (("time_to_discovery_s", "time to discovery", d["discovery_reduction"]),
+                                   ("time_to_confirmation_s", "time to confirmation", d["confirmation_reduction"])):
+            b, w = v[d["better"]].get(key), v[d["worse"]].get(key)
+            if b and w and b["n"] and w["n"]:
+                red = 1 - b["mean"] / w["mean"]
+                rows.append((f"{label}, {d['better']} vs {d['worse']}", f"{target:.1%} shorter",
+                             f"{red:.1%} shorter ({fmt(b, 1, ' s')} vs {fmt(w, 1, ' s')})",
+                             "agrees" if red > 0 else "differs"))
+    pairs = paper.get("consensus_error_pairs")
+    if pairs:
+        for c in pairs["counts"]:
+            b, w = v.get(pairs["better_prefix"] + c, {}), v.get(pairs["worse_prefix"] + c, {})
+            b, w = b.get("error_all_m"), w.get("error_all_m")
+            if b and w and b["n"] and w["n"]:
+                rows.append((f"error with {c[:-1]} malicious, H vs W-MSR", "H lower",
+                             f"{fmt(b, 100, ' cm')} vs {fmt(w, 100, ' cm')}",
+                             "agrees" if b["mean"] < w["mean"] else "differs"))
+    return rows
+
+
+def write_report(exp, out, results, plots):
+    lines = [f"# Experiment {exp['name']}", "", exp.get("description", ""), "",
+             f"{results['reps']} repetitions per variant; figures are mean ± standard deviation over repetitions.", "",
+             "| measure | paper | measured | |", "|---|---|---|---|"]
+    rows = comparisons(exp, results)
+    for r in rows:
+        lines.append(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} |")
+    if not rows:
+        lines.append("| (no comparable figures: see results.json) | | | |")
+    lines += ["", "## Per variant", ""]
+    for name, res in results["variants"].items():
+        lines.append(f"- **{name}** ({res['runs']} runs): " + json.dumps({k: v for k, v in res.items() if k != "runs"}))
+    lines += [""] + [f"![{p}]({p})" for p in plots] + [""]
+    with open(os.path.join(out, "report.md"), "w") as f:
+        f.write("\n".join(lines))
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(prog="swarm experiment", description=__doc__.split("\n\n")[0])
+    ap.add_argument("experiment", help="experiment JSON (scenarios/experiments/*.json)")
+    ap.add_argument("--reps", type=int, help="repetitions per variant (default: the file's reps)")
+    ap.add_argument("--jobs", type=int, default=2, help="runs in parallel (default 2)")
+    ap.add_argument("--out", help="output directory (default out/experiments/NAME)")
+    ap.add_argument("--swarm", help="the swarm binary (default build/chain/launcher/swarm)")
+    ap.add_argument("--mode", default="lockstep", choices=["lockstep", "realtime"])
+    ap.add_argument("--analyse-only", action="store_true", help="do not run; analyse the runs already in --out")
+    args = ap.parse_args(argv)
+    try:
+        exp = load_experiment(args.experiment)
+        reps = args.reps if args.reps else exp["reps"]
+        if reps < 1:
+            raise ExperimentError("--reps must be at least 1")
+        out = args.out or os.path.join("out", "experiments", exp["name"])
+        failed = []
+        if not args.analyse_only:
+            failed = run_all(exp, out, reps, args.jobs, find_swarm(args.swarm), args.mode)
+        analyse(exp, out, reps)
+        print(f"report: {os.path.join(out, 'report.md')}")
+        return 1 if failed else 0
+    except ExperimentError as e:
+        sys.stderr.write(f"error: {e}\n")
+        return 2
+    except KeyboardInterrupt:
+        sys.stderr.write("\ninterrupted\n")
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
