@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace swarm::robots {
 
@@ -128,6 +129,43 @@ bool TaskFsm::far_from_landmarks(Point2 p, const FsmInput& in) const {
     return true;
 }
 
+std::optional<Point2> TaskFsm::clearance_goal(Point2 p, double yaw_rad, const FsmInput& in) const {
+    // Every known landmark inside the clearance pushes away from itself, the closer the harder.
+    const double clearance = config_.free_space_clearance_m;
+    double px = 0.0, py = 0.0;
+    auto push = [&](Point2 l) {
+        const double dx = p.x_m - l.x_m, dy = p.y_m - l.y_m;
+        const double d = std::hypot(dx, dy);
+        if (!(d < clearance)) return;
+        const double w = clearance - d;
+        if (d > 1e-9) {
+            px += w * dx / d;
+            py += w * dy / d;
+        } else {
+            px += w * std::cos(yaw_rad);
+            py += w * std::sin(yaw_rad);
+        }
+    };
+    for (const LandmarkView& l : in.landmarks) push(l.position);
+    for (const Point2& g : in.consensus) push(g);
+    for (const ProposalView& pr : in.proposals) {
+        if (pr.landmark) push(pr.centre);
+    }
+    const double base = (px == 0.0 && py == 0.0) ? yaw_rad : std::atan2(py, px);
+    // The push direction first, then directions turned away from it by growing angles (alternating sides), so
+    // a landmark near a wall is left along the wall rather than into it.
+    const double reach = clearance + config_.free_space_escape_margin_m;
+    constexpr int kTurns = 12;
+    for (int i = 0; i <= kTurns; ++i) {
+        const double turn = (i + 1) / 2 * (std::numbers::pi / 6.0) * (i % 2 == 0 ? 1.0 : -1.0);
+        const double h = base + turn;
+        const Point2 g{p.x_m + reach * std::cos(h), p.y_m + reach * std::sin(h)};
+        if (!config_.arena.contains(g, config_.free_space_escape_wall_margin_m)) continue;
+        if (far_from_landmarks(g, in)) return g;
+    }
+    return std::nullopt;
+}
+
 void TaskFsm::emit(Point2 position, Task chosen, uint32_t attempt, FsmOutput& out) {
     ReportRequest r;
     r.request_id = next_request_id_++;
@@ -246,7 +284,12 @@ void TaskFsm::explore(const FsmInput& in, FsmOutput& out) {
     }
     out.motion = walk(MotionMode::kGrfAscent);
     const Point2 here = in.pose.position();
-    if (ticks_in_state_ < config_.free_space_walk_ticks || !far_from_landmarks(here, in)) return;
+    if (!far_from_landmarks(here, in)) {
+        // Paper V-A: free-space reports are made far from known landmarks, so leave their neighbourhood.
+        if (const std::optional<Point2> g = clearance_goal(here, in.pose.yaw_rad, in)) out.motion = go_to(*g);
+        return;
+    }
+    if (ticks_in_state_ < config_.free_space_walk_ticks) return;
     if (!(std::abs(here.x_m) < kMaxCoordinateM) || !(std::abs(here.y_m) < kMaxCoordinateM)) return;
     emit(here, Task::kFreeSpace, 0, out);
     out.motion = walk(MotionMode::kRandomWalk);

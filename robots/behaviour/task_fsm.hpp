@@ -7,7 +7,8 @@
 ///   Landmark Localization:   drive to a visible landmark, else to the nearest open landmark proposal, else
 ///                            search by gradient ascent on the navigation GRF; report the landmark once inside
 ///                            the scrutable range by its own estimate.
-///   Free Space Exploration:  gradient-ascent walk; after free_space_walk_ticks, report the current position
+///   Free Space Exploration:  gradient-ascent walk (or, within the clearance of a known landmark, a straight
+///                            drive out of it); after free_space_walk_ticks, report the current position
 ///                            estimate once it is far enough from every known landmark.
 ///   Report:                  random walk until the report's transaction is included or dropped; on a drop,
 ///                            resubmit up to max_resubmits times, then give up.
@@ -56,6 +57,13 @@ struct FsmConfig {
     /// A free-space report needs at least this distance from every known landmark (EKF map, consensus set,
     /// open landmark proposals).
     double free_space_clearance_m = 0.3;
+    /// Free Space Exploration inside that clearance does not climb the GRF: it drives straight out of it
+    /// (away from the landmarks that block a report, to a point clearance + free_space_escape_margin_m from
+    /// them, inside `arena` by free_space_escape_wall_margin_m), so an explorer never lingers at a landmark.
+    double free_space_escape_margin_m = 0.05;
+    double free_space_escape_wall_margin_m = 0.1;
+    /// The arena, for the escape goal (RobotCore sets it from the navigator's).
+    Arena arena;
     /// Ticks of random walk in Scout before choosing a task.
     uint32_t scout_ticks = 10;
     /// Ticks of exploration in Free Space Exploration before the first moment a report may be sent.
@@ -181,6 +189,8 @@ class TaskFsm {
     void emit(Point2 position, Task chosen, uint32_t attempt, FsmOutput& out);
     [[nodiscard]] bool landmark_known(Point2 p, std::span<const Point2> consensus) const;
     [[nodiscard]] bool far_from_landmarks(Point2 p, const FsmInput& in) const;
+    /// A goal outside the free-space clearance of every known landmark near `p`, nullopt if none is found.
+    [[nodiscard]] std::optional<Point2> clearance_goal(Point2 p, double yaw_rad, const FsmInput& in) const;
 
     FsmConfig config_;
     Rng rng_;

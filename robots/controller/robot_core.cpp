@@ -15,6 +15,7 @@ enum Stream : uint64_t { kFsmStream = 1, kNavigatorStream = 2 };
 FsmConfig fsm_config(const RobotCoreConfig& c) {
     FsmConfig f = c.fsm;
     if (c.kind == RobotKind::kMalicious) f.misreport = true;
+    f.arena = c.navigator.arena;
     return f;
 }
 
@@ -47,6 +48,19 @@ void RobotCore::freeze_confirmed(std::span<const Point2> consensus) {
     }
 }
 
+void RobotCore::add_known_landmarks(std::span<const ProposalView> proposals) {
+    if (!config_.grf_known_landmarks) return;
+    for (const ProposalView& p : proposals) {
+        if (p.landmark && grf_proposals_.insert(p.id).second) grf_.add_point(p.centre);
+    }
+    for (const LandmarkEstimate& l : landmarks_) {
+        if (l.observations >= config_.fsm.min_landmark_observations && !grf_landmarks_.contains(l.id)) {
+            grf_landmarks_.insert(l.id);
+            grf_.add_point(l.position);
+        }
+    }
+}
+
 TickResult RobotCore::tick(const SensorInput& sensors, const ChainInput& chain, const std::optional<Pose2>& truth) {
     TickResult out;
 
@@ -69,6 +83,7 @@ TickResult RobotCore::tick(const SensorInput& sensors, const ChainInput& chain, 
 
     // 3. FSM.
     ekf_.landmarks(landmarks_);
+    add_known_landmarks(chain.proposals);
     views_.clear();
     for (const LandmarkEstimate& l : landmarks_) {
         views_.push_back({l.id, l.position, half_trace_sigma(l.covariance), l.observations, l.seen_last_update});

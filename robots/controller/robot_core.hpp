@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <optional>
+#include <set>
 #include <span>
 #include <vector>
 
@@ -31,6 +32,12 @@ struct RobotCoreConfig {
     bool freeze_confirmed_landmarks = false;
     double freeze_radius_m = 0.1;
     double freeze_variance_m2 = 1e-6;
+    /// Known landmarks count as explored in the navigation GRF: every open landmark proposal (once, at the
+    /// centre it first shows) and every landmark of the own EKF map with at least
+    /// fsm.min_landmark_observations updates (once, where it then is) becomes a GRF point. Free-space
+    /// reports are never made within fsm.free_space_clearance_m of a landmark, so without these points the
+    /// variance peaks exactly at the landmarks and the gradient ascent leads every explorer into them.
+    bool grf_known_landmarks = true;
 };
 
 /// The sensor part of one tick.
@@ -81,6 +88,7 @@ class RobotCore {
 
   private:
     void freeze_confirmed(std::span<const Point2> consensus);
+    void add_known_landmarks(std::span<const ProposalView> proposals);
 
     RobotCoreConfig config_;
     EkfSlam ekf_;
@@ -90,6 +98,8 @@ class RobotCore {
     uint64_t tick_ = 0;
     std::vector<LandmarkEstimate> landmarks_;  ///< scratch, reused every tick
     std::vector<LandmarkView> views_;          ///< scratch, reused every tick
+    std::set<uint64_t> grf_proposals_;         ///< proposal ids already in the GRF
+    std::set<uint32_t> grf_landmarks_;         ///< EKF landmark ids already in the GRF
 };
 
 }  // namespace swarm::robots

@@ -1,5 +1,7 @@
 #include "robots/navigation/navigator.hpp"
 
+#include <numbers>
+
 namespace swarm::robots {
 
 Navigator::Navigator(const NavigatorConfig& config, uint64_t seed)
@@ -13,6 +15,10 @@ NavigationStep Navigator::step(const MotionCommand& motion, const Pose2& pose, c
         ascent_.reset();
         random_.reset();
     }
+    if (mode != last_mode_ || mode != MotionMode::kGrfAscent) {
+        anchor_ = pose.position();
+        window_ticks_ = 0;
+    }
     last_mode_ = mode;
 
     NavigationStep out;
@@ -24,6 +30,14 @@ NavigationStep Navigator::step(const MotionCommand& motion, const Pose2& pose, c
             out.goal = config_.arena.clamp(motion.goal, config_.goto_margin_m);
             break;
         case MotionMode::kGrfAscent:
+            if (config_.stall_window_ticks > 0 && ++window_ticks_ >= config_.stall_window_ticks) {
+                if (distance(pose.position(), anchor_) < config_.stall_distance_m) {
+                    ascent_.hold(rng_.uniform(-std::numbers::pi, std::numbers::pi), config_.escape_ticks);
+                    ++escapes_;
+                }
+                anchor_ = pose.position();
+                window_ticks_ = 0;
+            }
             out.goal = ascent_.next_goal(pose, grf, config_.arena, rng_);
             break;
         case MotionMode::kRandomWalk:

@@ -22,6 +22,12 @@ struct NavigatorConfig {
     double goto_margin_m = 0.03;
     /// kGrfAscent falls back to the random walk (the paper's baseline of V-C) when true.
     bool random_walk_only = false;
+    /// Progress check of the gradient-ascent walk: every stall_window_ticks ticks in that mode, if the pose
+    /// estimate moved less than stall_distance_m (a variance peak it circles, a wall it pushes against), the
+    /// walk re-plans: it takes a uniformly random heading and holds it for escape_ticks ticks. 0 disables.
+    uint32_t stall_window_ticks = 40;
+    double stall_distance_m = 0.08;
+    uint32_t escape_ticks = 30;
 };
 
 /// What the navigator did this tick.
@@ -40,6 +46,9 @@ class Navigator {
 
     [[nodiscard]] const NavigatorConfig& config() const noexcept { return config_; }
 
+    /// Times the progress check made the ascent walk re-plan.
+    [[nodiscard]] uint64_t escapes() const noexcept { return escapes_; }
+
   private:
     NavigatorConfig config_;
     Rng rng_;
@@ -47,6 +56,9 @@ class Navigator {
     RandomWalk random_;
     GoalController controller_;
     MotionMode last_mode_ = MotionMode::kStop;
+    Point2 anchor_;              ///< the position at the start of the current progress window
+    uint32_t window_ticks_ = 0;  ///< ticks of the current progress window
+    uint64_t escapes_ = 0;
 };
 
 }  // namespace swarm::robots

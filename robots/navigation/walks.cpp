@@ -55,7 +55,9 @@ std::optional<double> GrfAscentWalk::probe(Point2 here, const NavigationGrf& grf
 Point2 GrfAscentWalk::next_goal(const Pose2& pose, const NavigationGrf& grf, const Arena& arena, Rng& rng) {
     const Point2 here = pose.position();
     if (ticks_since_plan_ == kNoPlan) heading_rad_ = pose.yaw_rad;
-    if (ticks_since_plan_ == kNoPlan || ticks_since_plan_ + 1 >= config_.replan_ticks) {
+    if (hold_ticks_ > 0) {
+        --hold_ticks_;
+    } else if (ticks_since_plan_ == kNoPlan || ticks_since_plan_ + 1 >= config_.replan_ticks) {
         const GrfSample s = grf.sample(here);
         const double noise = rng.uniform(-config_.heading_noise_rad, config_.heading_noise_rad);
         if (s.variance >= config_.unexplored_variance) {

@@ -54,7 +54,18 @@ class GrfAscentWalk {
     Point2 next_goal(const Pose2& pose, const NavigationGrf& grf, const Arena& arena, Rng& rng);
 
     /// Forgets the heading: the next call replans.
-    void reset() noexcept { ticks_since_plan_ = kNoPlan; }
+    void reset() noexcept {
+        ticks_since_plan_ = kNoPlan;
+        hold_ticks_ = 0;
+    }
+
+    /// Takes `heading_rad` and keeps it (reflected off the walls) for `ticks` calls without replanning: the
+    /// way out when the walk made no progress.
+    void hold(double heading_rad, uint32_t ticks) noexcept {
+        heading_rad_ = heading_rad;
+        hold_ticks_ = ticks;
+        ticks_since_plan_ = 0;
+    }
 
     [[nodiscard]] double heading_rad() const noexcept { return heading_rad_; }
 
@@ -66,6 +77,7 @@ class GrfAscentWalk {
     WalkConfig config_;
     double heading_rad_ = 0.0;
     uint32_t ticks_since_plan_ = kNoPlan;
+    uint32_t hold_ticks_ = 0;
 };
 
 /// The random-walk baseline. Not thread-safe.

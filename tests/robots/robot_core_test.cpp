@@ -158,6 +158,29 @@ TEST(RobotCoreTest, ChainPointsFeedTheGrfAndConfirmedLandmarksAreFrozen) {
     EXPECT_NEAR(core.slam().landmarks()[0].position.x_m, 0.51, 1e-3);
 }
 
+TEST(RobotCoreTest, KnownLandmarksEnterTheGrfOnce) {
+    const MiniWorldConfig w = small_arena(RobotKind::kLowDrift);
+    RobotCoreConfig cfg = testing::core_config_for(w, RobotKind::kLowDrift);
+    RobotCore core(cfg, 3, {0.45, 0.6, 0.0}, Eigen::Matrix3d(Eigen::Vector3d(1e-6, 1e-6, 1e-6).asDiagonal()));
+    const LandmarkObservation obs[] = {{0.05, 0.0}};
+    SensorInput s;
+    s.odometry = {0.0, 0.0, 0.1};
+    s.landmarks = obs;
+    const ProposalView proposals[] = {{4, {1.5, 1.5}, true}, {5, {0.3, 1.7}, false}};
+    ChainInput c;
+    c.proposals = proposals;
+    core.tick(s, c);
+    EXPECT_EQ(core.grf().size(), 1u);  // the landmark proposal; free-space proposals come as report points
+    for (uint32_t i = 1; i < cfg.fsm.min_landmark_observations + 3; ++i) core.tick(s, c);
+    ASSERT_EQ(core.slam().landmark_count(), 1u);
+    EXPECT_EQ(core.grf().size(), 2u);  // and the mapped landmark, once it had enough updates
+    EXPECT_NEAR(core.grf().points()[1].x_m, 0.5, 0.01);
+    cfg.grf_known_landmarks = false;
+    RobotCore plain(cfg, 3, {0.45, 0.6, 0.0}, Eigen::Matrix3d(Eigen::Vector3d(1e-6, 1e-6, 1e-6).asDiagonal()));
+    for (uint32_t i = 0; i < cfg.fsm.min_landmark_observations + 3; ++i) plain.tick(s, c);
+    EXPECT_EQ(plain.grf().size(), 0u);
+}
+
 TEST(RobotCoreTest, RefusedSensorInputIsReportedAndTheTickStillRuns) {
     const MiniWorldConfig w = small_arena(RobotKind::kLowDrift);
     RobotCore core(testing::core_config_for(w, RobotKind::kLowDrift), 1, {1.0, 1.0, 0.0},

@@ -277,6 +277,35 @@ TEST(TaskFsmTest, ExplorationDoesNotReportNearAKnownLandmark) {
     EXPECT_TRUE(reported);
 }
 
+TEST(TaskFsmTest, ExplorationDrivesOutOfALandmarksClearance) {
+    FsmConfig config = test_config();
+    config.arena = Arena{0.0, 0.0, 2.0, 2.0};
+    struct Case {
+        Pose2 pose;
+        Point2 landmark;
+    };
+    // In the open the robot backs straight away; next to a wall it leaves along the wall instead.
+    for (const Case& c : {Case{{1.0, 1.0, 0.0}, {1.1, 1.0}}, Case{{0.15, 1.0, 0.0}, {0.3, 1.0}}}) {
+        TaskFsm fsm = make_fsm(Task::kFreeSpace, config);
+        Scene scene;
+        scene.pose = c.pose;
+        scene.landmarks = {{1, c.landmark, 0.01, 5, true}};
+        leave_scout(fsm, scene);
+        const FsmOutput out = fsm.step(scene.input());
+        EXPECT_EQ(out.state, FsmState::kFreeSpaceExploration);
+        ASSERT_EQ(out.motion.mode, MotionMode::kGoTo);
+        EXPECT_GE(distance(out.motion.goal, c.landmark), config.free_space_clearance_m);
+        EXPECT_TRUE(config.arena.contains(out.motion.goal, config.free_space_escape_wall_margin_m));
+        EXPECT_FALSE(out.report);
+    }
+    // Out of the clearance it climbs the GRF again.
+    TaskFsm fsm = make_fsm(Task::kFreeSpace, config);
+    Scene far;
+    far.landmarks = {{1, {1.5, 1.0}, 0.01, 5, true}};
+    leave_scout(fsm, far);
+    EXPECT_EQ(fsm.step(far.input()).motion.mode, MotionMode::kGrfAscent);
+}
+
 TEST(TaskFsmTest, ExplorationTimesOutBackToScout) {
     TaskFsm fsm = make_fsm(Task::kFreeSpace);
     Scene scene;

@@ -153,5 +153,23 @@ TEST(NavigatorTest, GoToIsClampedStopStopsAndRandomOnlyReplacesTheAscent) {
     }
 }
 
+TEST(NavigatorTest, AscentThatMakesNoProgressReplans) {
+    NavigationGrf grf;
+    for (int i = 0; i < 5; ++i) grf.add_point({0.2 * i, 0.3});
+    NavigatorConfig config{kArena, {}, {}, 0.03, false};
+    // A robot that does not move (pushed back, jammed): the walk re-plans once per progress window.
+    Navigator stuck(config, 4);
+    const Pose2 still{1.0, 1.0, 0.0};
+    for (uint32_t i = 0; i < 3 * config.stall_window_ticks; ++i) stuck.step({MotionMode::kGrfAscent, {}}, still, grf);
+    EXPECT_EQ(stuck.escapes(), 3u);
+    // A robot that follows its commands makes progress and keeps its plan.
+    Navigator moving(config, 4);
+    Pose2 p{1.0, 1.0, 0.0};
+    for (uint32_t i = 0; i < 3 * config.stall_window_ticks; ++i) {
+        p = move(p, moving.step({MotionMode::kGrfAscent, {}}, p, grf).command, 0.1);
+    }
+    EXPECT_EQ(moving.escapes(), 0u);
+}
+
 }  // namespace
 }  // namespace swarm::robots
