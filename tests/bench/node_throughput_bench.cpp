@@ -9,11 +9,7 @@
 //   - RSS per node (VmRSS from /proc) idle before the load, peak under load, and the CPU each node used.
 // Exit code 0 when every transaction was included on every node in time (the --smoke run is a CTest test).
 
-#include <fcntl.h>
 #include <httplib.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -38,6 +34,7 @@
 #include <vector>
 
 #include "chain/types/transaction.hpp"
+#include "tests/support/process.hpp"
 #include "vm/base/bytes.hpp"
 #include "vm/crypto/secp256k1.hpp"
 
@@ -53,80 +50,7 @@ double seconds_since(Clock::time_point t0, Clock::time_point t) {
     return std::chrono::duration<double>(t - t0).count();
 }
 
-/// A child process with stdout on a pipe and stderr in a file; the destructor stops it (SIGTERM, then SIGKILL).
-class Process {
-  public:
-    Process(const std::vector<std::string>& args, const fs::path& stderr_file) {
-        int fds[2];
-        if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
-        pid_ = fork();
-        if (pid_ < 0) throw std::runtime_error("fork failed");
-        if (pid_ == 0) {
-            dup2(fds[1], STDOUT_FILENO);
-            int err = open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            if (err >= 0) dup2(err, STDERR_FILENO);
-            close(fds[0]);
-            close(fds[1]);
-            std::vector<char*> argv;
-            for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-            argv.push_back(nullptr);
-            execv(argv[0], argv.data());
-            _exit(127);
-        }
-        close(fds[1]);
-        out_ = fds[0];
-    }
-    ~Process() {
-        if (pid_ > 0) stop();
-        if (out_ >= 0) close(out_);
-    }
-    Process(const Process&) = delete;
-    Process& operator=(const Process&) = delete;
-
-    pid_t pid() const { return pid_; }
-
-    std::optional<std::string> wait_line(const std::string& prefix, Clock::time_point deadline) {
-        for (;;) {
-            size_t nl;
-            while ((nl = buffer_.find('\n')) != std::string::npos) {
-                std::string line = buffer_.substr(0, nl);
-                buffer_.erase(0, nl + 1);
-                if (line.rfind(prefix, 0) == 0) return line.substr(prefix.size());
-            }
-            auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-            if (left <= 0) return std::nullopt;
-            pollfd p{out_, POLLIN, 0};
-            if (poll(&p, 1, static_cast<int>(left)) <= 0) continue;
-            char chunk[512];
-            ssize_t n = read(out_, chunk, sizeof chunk);
-            if (n <= 0) return std::nullopt;
-            buffer_.append(chunk, static_cast<size_t>(n));
-        }
-    }
-
-    int stop() {
-        if (pid_ <= 0) return 0;
-        kill(pid_, SIGTERM);
-        int status = 0;
-        const auto deadline = Clock::now() + std::chrono::seconds(10);
-        while (Clock::now() < deadline) {
-            if (waitpid(pid_, &status, WNOHANG) == pid_) {
-                pid_ = -1;
-                return WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-        pid_ = -1;
-        return -SIGKILL;
-    }
-
-  private:
-    pid_t pid_ = -1;
-    int out_ = -1;
-    std::string buffer_;
-};
+using swarm::test::Process;
 
 /// VmRSS of a process in KiB (0 when unreadable).
 uint64_t rss_kib(pid_t pid) {
@@ -540,7 +464,7 @@ int run(const Options& o) {
                     static_cast<double>(after_rss[n]) / 1024.0, cpu_used[n]);
 
     int codes = 0;
-    for (auto& p : nodes) codes |= p->stop() != 0;
+    for (auto& p : nodes) codes |= p->terminate(std::chrono::seconds(10)) != 0;
     if (!o.keep)
         fs::remove_all(dir);
     else

@@ -1,13 +1,8 @@
 // Three swarm-node processes (3 Clique signers, 1 s period) on ephemeral loopback ports: a transfer sent by
 // eth_sendRawTransaction to one node ends up in the same canonical block on all three, then SIGTERM stops each
 // node with exit code 0. Every process started is stopped on every path (Process's destructor).
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
@@ -23,6 +18,7 @@
 #include <vector>
 
 #include "chain/types/transaction.hpp"
+#include "tests/support/process.hpp"
 #include "vm/base/bytes.hpp"
 #include "vm/crypto/secp256k1.hpp"
 
@@ -33,108 +29,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-/// A temporary directory removed with everything in it.
-class TempDir {
-  public:
-    TempDir() {
-        std::string tmpl = (fs::temp_directory_path() / "swarm-node-test-XXXXXX").string();
-        if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-        path_ = tmpl;
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    const fs::path& path() const { return path_; }
-
-  private:
-    fs::path path_;
-};
-
-/// A child process with its stdout on a pipe and its stderr in a file. The destructor stops it: SIGTERM, then
-/// SIGKILL after a timeout.
-class Process {
-  public:
-    Process(const std::vector<std::string>& args, const fs::path& stderr_file) : stderr_file_(stderr_file) {
-        int fds[2];
-        if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
-        pid_ = fork();
-        if (pid_ < 0) throw std::runtime_error("fork failed");
-        if (pid_ == 0) {
-            dup2(fds[1], STDOUT_FILENO);
-            int err = open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            if (err >= 0) dup2(err, STDERR_FILENO);
-            close(fds[0]);
-            close(fds[1]);
-            std::vector<char*> argv;
-            for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-            argv.push_back(nullptr);
-            execv(argv[0], argv.data());
-            _exit(127);
-        }
-        close(fds[1]);
-        out_ = fds[0];
-    }
-    ~Process() {
-        if (pid_ > 0 && !exit_code_) terminate(std::chrono::seconds(10));
-        if (out_ >= 0) close(out_);
-    }
-    Process(const Process&) = delete;
-    Process& operator=(const Process&) = delete;
-
-    /// Reads stdout until a line starting with `prefix` appears (returns the rest) or the deadline passes.
-    std::optional<std::string> wait_line(const std::string& prefix, Clock::time_point deadline) {
-        for (;;) {
-            size_t nl;
-            while ((nl = buffer_.find('\n')) != std::string::npos) {
-                std::string line = buffer_.substr(0, nl);
-                buffer_.erase(0, nl + 1);
-                if (line.rfind(prefix, 0) == 0) return line.substr(prefix.size());
-            }
-            auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-            if (left <= 0) return std::nullopt;
-            pollfd p{out_, POLLIN, 0};
-            if (poll(&p, 1, static_cast<int>(left)) <= 0) continue;
-            char chunk[512];
-            ssize_t n = read(out_, chunk, sizeof chunk);
-            if (n <= 0) return std::nullopt;
-            buffer_.append(chunk, static_cast<size_t>(n));
-        }
-    }
-
-    /// SIGTERM, wait up to `timeout`, then SIGKILL. Returns the exit code (-signal when killed by a signal).
-    int terminate(std::chrono::milliseconds timeout) {
-        if (exit_code_) return *exit_code_;
-        kill(pid_, SIGTERM);
-        auto deadline = Clock::now() + timeout;
-        int status = 0;
-        while (Clock::now() < deadline) {
-            if (waitpid(pid_, &status, WNOHANG) == pid_) return record(status);
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-        record(status);
-        return -SIGKILL;
-    }
-
-    std::string stderr_text() const {
-        std::ifstream in(stderr_file_);
-        return std::string(std::istreambuf_iterator<char>(in), {});
-    }
-
-  private:
-    int record(int status) {
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-        return *exit_code_;
-    }
-
-    pid_t pid_ = -1;
-    int out_ = -1;
-    std::string buffer_;
-    fs::path stderr_file_;
-    std::optional<int> exit_code_;
-};
+using test::Process;
+using test::TempDir;
 
 /// One JSON-RPC call; returns the "result" (null on transport errors or JSON-RPC errors).
 json rpc(uint16_t port, const std::string& method, json params) {
@@ -157,7 +53,7 @@ PrivateKey key_from_byte(uint8_t b) {
 }
 
 TEST(NodeIntegrationTest, ThreeSignersSealAndAgreeOnATransfer) {
-    TempDir dir;
+    TempDir dir("swarm-node-test");
     const std::vector<uint8_t> signer_bytes = {0x11, 0x22, 0x33};
     const PrivateKey alice = key_from_byte(0xa1);
     const Address bob = key_from_byte(0xb0).address();

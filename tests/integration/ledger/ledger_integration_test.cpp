@@ -3,14 +3,9 @@
 // reads a running node (its datadir read-only, and over --rpc); after SIGTERM, verify and replay pass on every
 // datadir, diff finds every pair the same chain, and stats sees every signer. Every process started is stopped
 // on every path (Process's destructor).
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <leveldb/db.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
@@ -28,6 +23,7 @@
 
 #include "chain/execution/host.hpp"
 #include "chain/types/transaction.hpp"
+#include "tests/support/process.hpp"
 #include "vm/base/bytes.hpp"
 #include "vm/crypto/secp256k1.hpp"
 
@@ -38,104 +34,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-class TempDir {
-  public:
-    TempDir() {
-        std::string tmpl = (fs::temp_directory_path() / "swarm-ledger-it-XXXXXX").string();
-        if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-        path_ = tmpl;
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    const fs::path& path() const { return path_; }
-
-  private:
-    fs::path path_;
-};
-
-/// A child process with stdout on a pipe and stderr in a file; stopped (SIGTERM, then SIGKILL) on destruction.
-class Process {
-  public:
-    Process(const std::vector<std::string>& args, const fs::path& stderr_file) : stderr_file_(stderr_file) {
-        int fds[2];
-        if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
-        pid_ = fork();
-        if (pid_ < 0) throw std::runtime_error("fork failed");
-        if (pid_ == 0) {
-            dup2(fds[1], STDOUT_FILENO);
-            int err = open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            if (err >= 0) dup2(err, STDERR_FILENO);
-            close(fds[0]);
-            close(fds[1]);
-            std::vector<char*> argv;
-            for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-            argv.push_back(nullptr);
-            execv(argv[0], argv.data());
-            _exit(127);
-        }
-        close(fds[1]);
-        out_ = fds[0];
-    }
-    ~Process() {
-        if (pid_ > 0 && !exit_code_) terminate(std::chrono::seconds(10));
-        if (out_ >= 0) close(out_);
-    }
-    Process(const Process&) = delete;
-    Process& operator=(const Process&) = delete;
-
-    std::optional<std::string> wait_line(const std::string& prefix, Clock::time_point deadline) {
-        for (;;) {
-            size_t nl;
-            while ((nl = buffer_.find('\n')) != std::string::npos) {
-                std::string line = buffer_.substr(0, nl);
-                buffer_.erase(0, nl + 1);
-                if (line.rfind(prefix, 0) == 0) return line.substr(prefix.size());
-            }
-            auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-            if (left <= 0) return std::nullopt;
-            pollfd p{out_, POLLIN, 0};
-            if (poll(&p, 1, static_cast<int>(left)) <= 0) continue;
-            char chunk[512];
-            ssize_t n = read(out_, chunk, sizeof chunk);
-            if (n <= 0) return std::nullopt;
-            buffer_.append(chunk, static_cast<size_t>(n));
-        }
-    }
-
-    int terminate(std::chrono::milliseconds timeout) {
-        if (exit_code_) return *exit_code_;
-        kill(pid_, SIGTERM);
-        auto deadline = Clock::now() + timeout;
-        int status = 0;
-        while (Clock::now() < deadline) {
-            if (waitpid(pid_, &status, WNOHANG) == pid_) return record(status);
-            std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        }
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-        record(status);
-        return -SIGKILL;
-    }
-
-    std::string stderr_text() const {
-        std::ifstream in(stderr_file_);
-        return std::string(std::istreambuf_iterator<char>(in), {});
-    }
-
-  private:
-    int record(int status) {
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-        return *exit_code_;
-    }
-
-    pid_t pid_ = -1;
-    int out_ = -1;
-    std::string buffer_;
-    fs::path stderr_file_;
-    std::optional<int> exit_code_;
-};
+using test::Process;
+using test::TempDir;
 
 /// Runs the ledger binary to completion (bounded: the process is killed after 60 s); stdout and exit code.
 struct LedgerRun {
@@ -153,7 +53,9 @@ LedgerRun ledger(const fs::path& dir, std::vector<std::string> args) {
     // Read all of stdout (the line reader collects whole lines until EOF).
     const auto deadline = Clock::now() + std::chrono::seconds(60);
     while (auto line = p.wait_line("", deadline)) r.out += *line + "\n";
-    r.code = p.terminate(std::chrono::seconds(60));
+    // End of output: it is exiting by itself; SIGTERM only if it does not.
+    auto code = p.wait_exit(deadline);
+    r.code = code ? *code : p.terminate(std::chrono::seconds(10));
     r.err = p.stderr_text();
     return r;
 }
@@ -190,7 +92,7 @@ bytes counter_initcode() {
 }
 
 TEST(LedgerIntegrationTest, VerifyReplayAndDiffPassOnAFinishedThreeNodeRun) {
-    TempDir dir;
+    TempDir dir("swarm-ledger-it");
     const std::vector<uint8_t> signer_bytes = {0x11, 0x22, 0x33};
     const PrivateKey alice = key_from_byte(0xa1);
 

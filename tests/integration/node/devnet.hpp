@@ -16,7 +16,7 @@
 #include <sstream>
 
 #include "chain/types/transaction.hpp"
-#include "tests/integration/node/process.hpp"
+#include "tests/support/process.hpp"
 #include "vm/base/bytes.hpp"
 #include "vm/crypto/secp256k1.hpp"
 
@@ -147,7 +147,7 @@ class Devnet {
         }
         if (!list.empty()) args.insert(args.end(), {"--peers", list});
         args.insert(args.end(), extra.begin(), extra.end());
-        procs_[i] = std::make_unique<Process>(args, log_path(i));
+        procs_[i] = std::make_unique<Process>(args, log_path(i), StderrMode::kAppend);
         auto deadline = after(std::chrono::seconds(15));
         auto rpc_line = procs_[i]->wait_line("rpc 127.0.0.1:", deadline);
         auto p2p_line = procs_[i]->wait_line("p2p 127.0.0.1:", deadline);
@@ -232,6 +232,17 @@ class Devnet {
     std::string log(size_t i) const {
         std::ifstream in(log_path(i));
         return std::string(std::istreambuf_iterator<char>(in), {});
+    }
+    /// Size in bytes of node i's log now (an offset for log_contains).
+    size_t log_size(size_t i) const {
+        std::error_code ec;
+        auto n = fs::file_size(log_path(i), ec);
+        return ec ? 0 : static_cast<size_t>(n);
+    }
+    /// True when node i's log, from byte `from` on, contains `text`.
+    bool log_contains(size_t i, const std::string& text, size_t from = 0) const {
+        std::string l = log(i);
+        return from <= l.size() && l.find(text, from) != std::string::npos;
     }
     std::string logs() const {
         std::string all;

@@ -51,6 +51,20 @@ std::vector<std::string> concat(const std::vector<Sender*>& senders) {
     return all;
 }
 
+/// True when every node of `group` has the same head block h and has logged, after byte `from[k]` of its log,
+/// that it cannot seal block h + 1 (each build_block attempt that fails is logged at debug level and retried every
+/// interval). With no blocks arriving from outside the group this is a stall, not a slow sealer.
+bool stalled(Devnet& net, const std::vector<size_t>& group, const std::vector<size_t>& from) {
+    const uint64_t h = net.head(group[0]);
+    if (h == UINT64_MAX) return false;
+    const std::string hash = net.block_hash(group[0], h);
+    for (size_t k = 0; k < group.size(); ++k) {
+        if (net.head(group[k]) != h || net.block_hash(group[k], h) != hash) return false;
+        if (!net.log_contains(group[k], "not sealing block " + std::to_string(h + 1) + ":", from[k])) return false;
+    }
+    return !hash.empty();
+}
+
 bool all_applied(const std::vector<Sender*>& senders, const std::vector<size_t>& nodes) {
     for (Sender* s : senders)
         for (size_t i : nodes)
@@ -86,17 +100,22 @@ TEST(NodeFaultsTest, KilledNodeRejoinsAndLateNodeSyncs) {
         after(seconds(20))))
         << net.logs();
 
-    ASSERT_TRUE(net.start(2, {0, 1}));
+    // Restarted with no peers first, so that it cannot have caught up before its head is read; then it dials both.
+    ASSERT_TRUE(net.start(2, {}));
     const uint64_t at_restart = net.head(0);
     EXPECT_LT(net.head(2), at_restart) << "the restarted node should start behind";
+    ASSERT_EQ(net.call(2, "admin_addPeer", {net.p2p_address(0)}), json(true));
+    ASSERT_EQ(net.call(2, "admin_addPeer", {net.p2p_address(1)}), json(true));
     auto agreed = net.wait_agreement({0, 1, 2}, at_restart + 2, after(seconds(20)));
     ASSERT_TRUE(agreed) << net.logs();
     a.send(2, 5);
 
     // A follower (no key) started 50 blocks late syncs from one peer.
     ASSERT_TRUE(eventually([&] { return net.head(0) >= 55; }, after(seconds(40)), milliseconds(200))) << net.logs();
-    ASSERT_TRUE(net.start(3, {1}));
-    EXPECT_LE(net.head(3), 5u);
+    // Again started alone (it holds only genesis), then dialing node 1.
+    ASSERT_TRUE(net.start(3, {}));
+    EXPECT_EQ(net.head(3), 0u);
+    ASSERT_EQ(net.call(3, "admin_addPeer", {net.p2p_address(1)}), json(true));
     agreed = net.wait_agreement({0, 1, 2, 3}, 56, after(seconds(20)));
     ASSERT_TRUE(agreed) << net.logs();
     ASSERT_TRUE(eventually([&] { return all_applied({&a, &b}, {0, 1, 2, 3}); }, after(seconds(15)))) << net.logs();
@@ -129,8 +148,11 @@ TEST(NodeFaultsTest, SealsWithoutFloorHalfOfSignersHaltsWithOneMoreAndResumes) {
         << net.logs();
 
     // One more: a lone signer may seal at most one of any 2 consecutive blocks, so the chain halts.
+    // Node 0 may still seal one block (when node 1 sealed the head); wait until it reports that it cannot seal
+    // the next one, rather than for a fixed time that a loaded machine can exceed.
+    const size_t log_at_stop = net.log_size(0);
     EXPECT_EQ(net.stop(1), 0);
-    std::this_thread::sleep_for(milliseconds(1500));
+    ASSERT_TRUE(eventually([&] { return stalled(net, {0}, {log_at_stop}); }, after(seconds(15)))) << net.log(0);
     const uint64_t halted = net.head(0);
     a.send(0, 3);
     std::this_thread::sleep_for(milliseconds(2500));
@@ -165,11 +187,20 @@ TEST(NodeFaultsTest, PartitionIntoHalvesHealsOntoOneChain) {
     ASSERT_TRUE(eventually([&] { return net.peer_count(0) == 1 && net.peer_count(2) == 1; }, after(seconds(5))))
         << net.logs();
     const uint64_t cut = net.head(0);
+    std::vector<size_t> log_at_cut;
+    for (size_t i = 0; i < 4; ++i) log_at_cut.push_back(net.log_size(i));
     Sender a(net, 0), b(net, 1);
     a.send(0, 5);  // into the left half
     b.send(3, 5);  // into the right half
-    // Each half has 2 of 4 signers: it seals at most two blocks (EIP-225 recents) and stalls.
-    std::this_thread::sleep_for(milliseconds(3000));
+    // Each half has 2 of 4 signers: it seals at most two blocks (EIP-225 recents) and stalls. Wait for both halves
+    // to report the stall (a fixed sleep lets a loaded machine read a half while a block is still in flight).
+    ASSERT_TRUE(eventually(
+        [&] {
+            return stalled(net, {0, 1}, {log_at_cut[0], log_at_cut[1]}) &&
+                   stalled(net, {2, 3}, {log_at_cut[2], log_at_cut[3]});
+        },
+        after(seconds(20))))
+        << net.logs();
     const uint64_t left = net.head(0), right = net.head(2);
     std::cout << "partition at " << cut << ": left head " << left << ", right head " << right << "\n";
     EXPECT_EQ(net.head(1), left);

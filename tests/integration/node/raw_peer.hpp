@@ -15,7 +15,7 @@
 #include <stdexcept>
 
 #include "chain/p2p/messages.hpp"
-#include "tests/integration/node/process.hpp"
+#include "tests/support/process.hpp"
 
 namespace swarm::test {
 

@@ -7,13 +7,8 @@
 //     and at least one landmark is confirmed (a LandmarkConfirmed log on chain);
 //   - W-MSR: no chain; the robots merge beliefs through the belief directory, and two lockstep runs are identical.
 // The chain tests skip (saying why) when the node holds the task tree but does not execute it.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
-#include <poll.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -30,6 +25,7 @@
 #include <vector>
 
 #include "robots/client/task_tree_abi.hpp"
+#include "tests/support/process.hpp"
 #include "vm/abi/signature.hpp"
 
 namespace {
@@ -46,116 +42,8 @@ std::string selector_hex(std::string_view signature) {
 
 std::string landmark_confirmed_topic() { return swarm::robots::task_tree::landmark_confirmed_topic().hex(); }
 
-class TempDir {
-  public:
-    TempDir() {
-        std::string tmpl = (fs::temp_directory_path() / "swarm-robot-it-XXXXXX").string();
-        if (mkdtemp(tmpl.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-        path_ = tmpl;
-    }
-    ~TempDir() {
-        if (std::getenv("SWARM_KEEP_TEST_DIR") == nullptr) {
-            std::error_code ec;
-            fs::remove_all(path_, ec);
-        }
-    }
-    const fs::path& path() const { return path_; }
-
-  private:
-    fs::path path_;
-};
-
-/// A child process, stdout on a pipe (read line by line), stderr to a file. The destructor stops it (SIGTERM,
-/// then SIGKILL after 10 s).
-class Process {
-  public:
-    Process(const std::vector<std::string>& args, const fs::path& stderr_file) : stderr_file_(stderr_file) {
-        int fds[2];
-        if (pipe(fds) != 0) throw std::runtime_error("pipe failed");
-        pid_ = fork();
-        if (pid_ < 0) throw std::runtime_error("fork failed");
-        if (pid_ == 0) {
-            dup2(fds[1], STDOUT_FILENO);
-            const int err = open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-            if (err >= 0) dup2(err, STDERR_FILENO);
-            close(fds[0]);
-            close(fds[1]);
-            std::vector<char*> argv;
-            for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-            argv.push_back(nullptr);
-            execv(argv[0], argv.data());
-            _exit(127);
-        }
-        close(fds[1]);
-        out_ = fds[0];
-    }
-    ~Process() {
-        if (pid_ > 0 && !exit_code_) terminate(std::chrono::seconds(10));
-        if (out_ >= 0) close(out_);
-    }
-    Process(const Process&) = delete;
-    Process& operator=(const Process&) = delete;
-
-    /// The rest of the first stdout line starting with `prefix`, or nullopt at the deadline / end of output.
-    std::optional<std::string> wait_line(const std::string& prefix, Clock::time_point deadline) {
-        for (;;) {
-            size_t nl;
-            while ((nl = buffer_.find('\n')) != std::string::npos) {
-                std::string line = buffer_.substr(0, nl);
-                buffer_.erase(0, nl + 1);
-                if (line.rfind(prefix, 0) == 0) return line.substr(prefix.size());
-            }
-            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()).count();
-            if (left <= 0) return std::nullopt;
-            pollfd p{out_, POLLIN, 0};
-            if (poll(&p, 1, static_cast<int>(left)) <= 0) continue;
-            char chunk[512];
-            const ssize_t n = read(out_, chunk, sizeof chunk);
-            if (n <= 0) return std::nullopt;
-            buffer_.append(chunk, static_cast<size_t>(n));
-        }
-    }
-
-    /// Waits for the process to exit by itself until `deadline`; returns its exit code, nullopt if it is running.
-    std::optional<int> wait_exit(Clock::time_point deadline) {
-        if (exit_code_) return exit_code_;
-        int status = 0;
-        while (Clock::now() < deadline) {
-            if (waitpid(pid_, &status, WNOHANG) == pid_) return record(status);
-            std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        }
-        return std::nullopt;
-    }
-
-    /// SIGTERM, wait up to `timeout`, then SIGKILL. Returns the exit code (-signal when killed by a signal).
-    int terminate(std::chrono::milliseconds timeout) {
-        if (exit_code_) return *exit_code_;
-        kill(pid_, SIGTERM);
-        if (auto c = wait_exit(Clock::now() + timeout)) return *c;
-        kill(pid_, SIGKILL);
-        int status = 0;
-        waitpid(pid_, &status, 0);
-        record(status);
-        return -SIGKILL;
-    }
-
-    std::string stderr_text() const {
-        std::ifstream in(stderr_file_);
-        return std::string(std::istreambuf_iterator<char>(in), {});
-    }
-
-  private:
-    int record(int status) {
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status);
-        return *exit_code_;
-    }
-
-    pid_t pid_ = -1;
-    int out_ = -1;
-    std::string buffer_;
-    fs::path stderr_file_;
-    std::optional<int> exit_code_;
-};
+using swarm::test::Process;
+using swarm::test::TempDir;
 
 json rpc(uint16_t port, const std::string& method, json params) {
     httplib::Client c("127.0.0.1", port);
@@ -232,7 +120,7 @@ json scenario(uint64_t duration_ticks, const std::string& mode) {
 
 class RobotRun : public ::testing::Test {
   protected:
-    TempDir dir;
+    TempDir dir{"swarm-robot-it"};
     std::vector<std::unique_ptr<Process>> nodes;
     std::vector<uint16_t> rpc_ports;
     std::vector<std::string> node_args_p2p;
