@@ -752,7 +752,7 @@ int run_ledger(int argc, const char* const* argv, std::ostream& out, std::ostrea
     app.add_option("--datadir", ctx.datadir, "a node's data directory (opened read-only; the node may be running)");
     app.add_option("--rpc", ctx.rpc_url, "a node's JSON-RPC URL, e.g. http://127.0.0.1:8545");
     app.add_option("--genesis", ctx.genesis_path,
-                   "genesis file for verify/replay (default: DIR/genesis.json or DIR/../genesis.json)");
+                   "genesis file for verify/replay (default: genesis.json in DIR, DIR/.. or DIR/../..)");
     app.add_option("--abi", ctx.abi_files, "a JSON ABI for decoding: FILE (any address) or 0xADDRESS=FILE; repeatable")
         ->allow_extra_args(false);
     app.add_flag("--json", ctx.json, "print one JSON document");

@@ -218,7 +218,9 @@ std::optional<std::string> default_genesis_path(const std::string& datadir) {
     std::error_code ec;
     fs::path dir = fs::absolute(fs::path(datadir), ec).lexically_normal();
     if (!dir.has_filename()) dir = dir.parent_path();  // "data/" -> "data"
-    for (const fs::path& p : {dir / "genesis.json", dir.parent_path() / "genesis.json"})
+    // DIR itself, a devnet's node-<i>/ beside genesis.json, and a swarm run's RUN/node-<i>/data.
+    for (const fs::path& p : {dir / "genesis.json", dir.parent_path() / "genesis.json",
+                              dir.parent_path().parent_path() / "genesis.json"})
         if (fs::is_regular_file(p, ec)) return p.string();
     return std::nullopt;
 }

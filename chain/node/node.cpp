@@ -404,7 +404,10 @@ void Node::schedule_seal() {
         delay = interval + (in_turn ? 0 : interval / 2 + wiggle * interval / 1000);
         if (at_ms > now) delay = std::max(delay, at_ms - now);
     } else {
-        at_ms += wiggle;
+        // Out of turn: half a period of back-off before the wiggle, as with --block-interval-ms, so that a large
+        // in-turn block has time to reach and be imported by the other signers before they compete with it
+        // (a wiggle near zero otherwise forks the chain at every slot whose in-turn block is slow to arrive).
+        if (!in_turn) at_ms += chain_->config().clique.period * 500 + wiggle;
         delay = at_ms > now ? at_ms - now : 0;
     }
     seal_timer_.expires_after(std::chrono::milliseconds(delay));
