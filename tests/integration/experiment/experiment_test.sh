@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# swarm experiment end to end on the tiny scenario: 2 variants x 1 repetition run as real swarms, then
+# results.json, the plots and report.md; an experiment file with an unknown field exits 2 naming it.
+set -euo pipefail
+swarm="$1"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+out="$(mktemp -d /tmp/swarm-experiment-test.XXXXXX)"
+trap 'rm -rf "$out"' EXIT
+
+"$swarm" experiment "$here/tiny_experiment.json" --reps 1 --jobs 2 --out "$out/exp" > "$out/stdout" 2> "$out/stderr" || {
+    echo "swarm experiment failed"; cat "$out/stderr"; ls "$out/exp/runs"/* || true
+    for f in "$out"/exp/runs/*/*.log; do echo "== $f"; tail -20 "$f"; done
+    exit 1
+}
+for f in results.json report.md q_landmark.png balance.png consensus_error.png discovery.png \
+         runs/H/rep-00/summary.json runs/M/rep-00/summary.json; do
+    [[ -s "$out/exp/$f" ]] || { echo "missing $f"; exit 1; }
+done
+/usr/bin/python3 - "$out/exp/results.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["experiment"] == "tiny", r
+for v in ("H", "M"):
+    res = r["variants"][v]
+    assert res["runs"] == 1, (v, res)
+    assert res["confirmations"]["n"] == 1, (v, res)
+    assert "low_drift" in res["final_balance_share"], (v, res)
+print("results ok")
+PY
+grep -q '^| measure | paper | measured |' "$out/exp/report.md" || { echo "report.md has no comparison table"; exit 1; }
+
+# Resuming: a second call finds every summary.json and runs nothing.
+"$swarm" experiment "$here/tiny_experiment.json" --reps 1 --out "$out/exp" 2> "$out/stderr2" > /dev/null
+grep -q '\[2/2\] runs done' "$out/stderr2" || { echo "resume did not skip the finished runs"; cat "$out/stderr2"; exit 1; }
+
+# A bad experiment file names the field and exits 2.
+printf '{"name": "x", "scenario": "%s", "variants": [{"name": "a"}], "repz": 3}\n' "$here/../../../scenarios/tiny.json" > "$out/bad.json"
+set +e
+"$swarm" experiment "$out/bad.json" --out "$out/bad" 2> "$out/bad.err" > /dev/null
+rc=$?
+set -e
+[[ $rc -eq 2 ]] || { echo "bad experiment: exit $rc, expected 2"; exit 1; }
+grep -q 'unknown field repz' "$out/bad.err" || { echo "bad experiment: message does not name the field"; cat "$out/bad.err"; exit 1; }
+echo "ok"
