@@ -173,17 +173,20 @@ def robot_file(rdir, robot, table):
 
 def truth_landmarks(rdir):
     """Landmark lifetimes from the ground truth: a list of (id, index, x_m, y_m, placed_tick, removed_tick), plus
-    the confirmation ticks the simulator recorded, and the tick rate's time base (ms per tick)."""
+    the confirmation ticks the simulator recorded, the tick rate's time base (ms per tick) and the true robot
+    positions {(tick, robot id): (x_m, y_m)} at the sampled ticks."""
     path = os.path.join(rdir, "truth.csv")
     if not os.path.exists(path):
         raise ExperimentError(f"{rdir}: no truth.csv")
-    alive, lifetimes, confirmed = {}, [], []
+    alive, lifetimes, confirmed, poses = {}, [], [], {}
     ms_per_tick = None
     for row in read_csv(path):
         tick = int(row["tick"])
         if ms_per_tick is None and tick > 0:
             ms_per_tick = int(row["time_ms"]) / tick
         rec = row["record"]
+        if rec == "robot":
+            poses[(tick, int(row["id"]))] = (float(row["x_m"]), float(row["y_m"]))
         if rec in ("landmark", "landmark_placed"):
             lid = int(row["id"])
             if lid not in alive:
@@ -196,7 +199,7 @@ def truth_landmarks(rdir):
         elif rec == "landmark_confirmed":
             confirmed.append((tick, int(row["id"]), int(row["index"])))
     lifetimes += [tuple(v) for v in alive.values()]
-    return lifetimes, confirmed, ms_per_tick or 100.0
+    return lifetimes, confirmed, ms_per_tick or 100.0, poses
 
 
 def chain_confirmations(summary, ticks_per_block):
@@ -225,13 +228,20 @@ def load_run(rdir, scenario):
     except (OSError, json.JSONDecodeError) as e:
         raise ExperimentError(f"{rdir}: {e}")
     run = {"dir": rdir, "summary": summary, "scenario": scenario, "types": robot_types(scenario)}
-    run["lifetimes"], run["sim_confirmed"], run["ms_per_tick"] = truth_landmarks(rdir)
+    run["lifetimes"], run["sim_confirmed"], run["ms_per_tick"], poses = truth_landmarks(rdir)
     run["ticks"], run["reports"] = {}, {}
     for i in range(len(run["types"])):
         t = robot_file(rdir, i, "ticks")
         r = robot_file(rdir, i, "reports")
         if t:
-            run["ticks"][i] = read_csv(t)
+            rows = read_csv(t)
+            # The controller's frames carry no ground truth: its pose error is its EKF estimate against the
+            # simulator's sampled true position (NaN between samples).
+            for row in rows:
+                truth = poses.get((int(row["tick"]), i))
+                if truth is not None:
+                    row["pose_error_m"] = math.hypot(float(row["est_x_m"]) - truth[0], float(row["est_y_m"]) - truth[1])
+            run["ticks"][i] = rows
         if r:
             run["reports"][i] = read_csv(r)
     t = scenario.get("time", {})
@@ -364,6 +374,11 @@ def analyse(exp, out, reps):
             res["error_after_nth_m"] = stats([float(np.mean(e[after:])) if len(e) > after else float("nan")
                                               for e in errs])
             res["error_all_m"] = stats([float(np.mean(e)) if e else float("nan") for e in errs])
+        if "pose_error" in exp["analyses"]:
+            res["pose_error_m"] = {k: stats([float(np.nanmean([float(row["pose_error_m"]) for i, rows in r["ticks"].items()
+                                                                if r["types"][i] == k for row in rows]))
+                                             for r in rs])
+                                   for k in sorted({t for r in rs for t in r["types"]})}
         if "balances" in exp["analyses"]:
             res["final_balance_share"] = {k: stats([final_balance_share(r, k) for r in rs])
                                           for k in sorted({t for r in rs for t in r["types"]})}
@@ -377,8 +392,9 @@ def analyse(exp, out, reps):
 
     plots = []
     for column, label in (("q_landmark", "Q landmark localization"), ("q_free_space", "Q free space"),
-                          ("balance", "balance (tokens)")):
-        wanted = {"q_landmark": "q_values", "q_free_space": "q_values", "balance": "balances"}[column]
+                          ("balance", "balance (tokens)"), ("pose_error_m", "pose error (m)")):
+        wanted = {"q_landmark": "q_values", "q_free_space": "q_values", "balance": "balances",
+                  "pose_error_m": "pose_error"}[column]
         if wanted not in exp["analyses"]:
             continue
         fig, ax = plt.subplots(figsize=(7, 4))

@@ -12,7 +12,7 @@ trap 'rm -rf "$out"' EXIT
     for f in "$out"/exp/runs/*/*.log; do echo "== $f"; tail -20 "$f"; done
     exit 1
 }
-for f in results.json report.md q_landmark.png balance.png consensus_error.png discovery.png \
+for f in results.json report.md q_landmark.png balance.png pose_error_m.png consensus_error.png discovery.png \
          runs/H/rep-00/summary.json runs/M/rep-00/summary.json; do
     [[ -s "$out/exp/$f" ]] || { echo "missing $f"; exit 1; }
 done
@@ -25,6 +25,8 @@ for v in ("H", "M"):
     assert res["runs"] == 1, (v, res)
     assert res["confirmations"]["n"] == 1, (v, res)
     assert "low_drift" in res["final_balance_share"], (v, res)
+    pe = res["pose_error_m"]["low_drift"]
+    assert pe["n"] == 1 and 0 <= pe["mean"] < 1.0, (v, pe)
 print("results ok")
 PY
 grep -q '^| measure | paper | measured |' "$out/exp/report.md" || { echo "report.md has no comparison table"; exit 1; }
