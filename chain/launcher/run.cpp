@@ -523,11 +523,17 @@ class Runner {
         for (;;) {
             bool running = false;
             for (auto& r : robots_procs_) running |= !r.poll().has_value();
-            running |= !sim_ || !sim_->poll().has_value();
+            if (!running) {
+                // The simulator closes after its clients do: hang up the control connection so it can exit now.
+                control_.reset();
+                running = sim_ && !sim_->poll().has_value();
+            }
             if (!running || Clock::now() >= deadline) break;
-            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
         }
         collect_heads();
+        // An idle kept-alive RPC connection would hold node 0's HTTP server for its keep-alive timeout.
+        rpc_.reset();
         std::vector<Process*> all;
         for (auto& r : robots_procs_) all.push_back(&r);
         if (sim_) all.push_back(sim_.get());

@@ -34,6 +34,9 @@ Result<void> RpcServer::start() {
         // Headers and body go out in separate writes: without TCP_NODELAY, Nagle plus the client's delayed
         // ACK stall every keep-alive answer by ~40 ms.
         server->set_tcp_nodelay(true);
+        // A controller polls its node several times a second over one kept-alive connection; cpp-httplib's default
+        // closes it after 5 requests, and the reconnects cost more than the requests.
+        server->set_keep_alive_max_count(1000000);
         // cpp-httplib's default sets SO_REUSEPORT, which lets a second process bind a port a running node
         // serves on (and steal half its connections). SO_REUSEADDR alone still allows a quick restart.
         server->set_socket_options([](socket_t sock) {

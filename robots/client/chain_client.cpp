@@ -369,11 +369,21 @@ void ChainClient::scan_logs(uint64_t from, uint64_t to, ChainUpdate& up) {
     scanned_any_ = true;
 }
 
-bool ChainClient::follow_head(ChainUpdate& up) {
-    auto latest = node_.latest_block();
+bool ChainClient::has_local_work() const noexcept {
+    for (const Tracked& t : tracked_) {
+        if (t.state == TxState::kUnsent || (t.state == TxState::kDropped && !t.outcome_delivered)) return true;
+    }
+    return false;
+}
+
+bool ChainClient::follow_head(ChainUpdate& up, std::optional<BlockInfo> latest) {
     if (!latest) {
-        (void)note_failure(latest.error(), up);
-        return false;
+        auto read = node_.latest_block();
+        if (!read) {
+            (void)note_failure(read.error(), up);
+            return false;
+        }
+        latest = std::move(*read);
     }
     if (scanned_any_) {
         // The fork point: the highest block read before that is still canonical.
@@ -457,6 +467,7 @@ void ChainClient::read_views(ChainUpdate& up) {
     const uint64_t n = count->w[0];
     if (reports_read_ > n) reports_read_ = n;
     const uint64_t end = std::min<uint64_t>(n, reports_read_ + config_.max_reports_per_poll);
+    views_caught_up_ = false;
     if (!report_id_base_ && reports_read_ < end) {
         // Whether the contract numbers reports from 0 or from 1: id 0 reads back as a real report or not.
         auto ret = node_.call(config_.task_tree, task_tree::encode_get_report(0));
@@ -478,6 +489,7 @@ void ChainClient::read_views(ChainUpdate& up) {
         }
         reports_read_ = i + 1;
     }
+    views_caught_up_ = reports_read_ == n;
 }
 
 void ChainClient::refresh_statuses(ChainUpdate& up) {
@@ -509,7 +521,23 @@ ChainUpdate ChainClient::poll() {
     }
     const bool was_reachable = reachable_;
     reachable_ = true;
-    if (!follow_head(up)) {
+    std::optional<BlockInfo> latest;
+    if (was_reachable && polled_head_ && views_caught_up_ && !has_local_work()) {
+        auto read = node_.latest_block();
+        if (read && read->hash == *polled_head_) {
+            up.reachable = true;
+            return up;
+        }
+        if (!read) {
+            (void)note_failure(read.error(), up);
+            reachable_ = false;
+            ++stats_.unreachable_polls;
+            return up;
+        }
+        latest = std::move(*read);
+    }
+    polled_head_.reset();
+    if (!follow_head(up, std::move(latest))) {
         reachable_ = false;
         ++stats_.unreachable_polls;
         return up;
@@ -536,9 +564,14 @@ ChainUpdate ChainClient::poll() {
     }
     follow_reports(up);
     if (reachable_ && config_.read_views) read_views(up);
+    if (!config_.read_views) views_caught_up_ = true;
     if (reachable_ && ++polls_ % std::max<uint32_t>(1, config_.status_every_polls) == 0) refresh_statuses(up);
     up.reachable = reachable_;
     if (!reachable_) ++stats_.unreachable_polls;
+    if (reachable_ && scanned_any_) {
+        auto it = known_blocks_.find(scanned_to_);
+        if (it != known_blocks_.end()) polled_head_ = it->second;
+    }
     return up;
 }
 

@@ -153,7 +153,10 @@ class ChainClient {
     ClientResult<Hash> sign(Tracked& t) const;
     void send(Tracked& t, ChainUpdate& up);
     void follow_reports(ChainUpdate& up);
-    bool follow_head(ChainUpdate& up);
+    /// Follows the head given (already read) or reads it; false when the node is unreachable.
+    bool follow_head(ChainUpdate& up, std::optional<BlockInfo> latest = std::nullopt);
+    /// True when a poll has work beyond reading the head: a report to send or an outcome to deliver.
+    [[nodiscard]] bool has_local_work() const noexcept;
     void rollback(uint64_t fork, ChainUpdate& up);
     void scan_logs(uint64_t from, uint64_t to, ChainUpdate& up);
     void read_views(ChainUpdate& up);
@@ -188,6 +191,10 @@ class ChainClient {
     std::optional<uint64_t> report_id_base_;      ///< 0 or 1: the contract's first report id
     ChainClientStats stats_;
     uint64_t polls_ = 0;
+    /// The head hash after the last complete poll. Receipts, logs and views (eth_call at the head) cannot change
+    /// while the head does not, so a poll that finds the same head reads nothing else.
+    std::optional<Hash> polled_head_;
+    bool views_caught_up_ = false;  ///< read_views read every report the contract had
     std::string last_note_;
     uint64_t note_repeats_ = 0;
 };
