@@ -55,7 +55,7 @@ def load_experiment(path):
             exp = json.load(f)
     except (OSError, json.JSONDecodeError) as e:
         raise ExperimentError(f"{path}: {e}")
-    known = {"name", "description", "scenario", "seed", "reps", "variants", "analyses", "paper"}
+    known = {"name", "description", "scenario", "overrides", "seed", "reps", "variants", "analyses", "paper"}
     unknown = sorted(set(exp) - known)
     if unknown:
         raise ExperimentError(f"{path}: unknown field {unknown[0]} (known fields: {', '.join(sorted(known))})")
@@ -75,6 +75,8 @@ def load_experiment(path):
     try:
         with open(scenario_path) as f:
             exp["_scenario"] = json.load(f)
+        # Experiment-wide overrides (e.g. a shorter run) apply before each variant's own.
+        exp["_scenario"] = merge_patch(exp["_scenario"], exp.get("overrides", {}))
     except (OSError, json.JSONDecodeError) as e:
         raise ExperimentError(f"{path}: scenario {scenario_path}: {e}")
     exp.setdefault("seed", 1)
@@ -252,14 +254,15 @@ def load_run(rdir, scenario):
 
 # ---- metrics ----------------------------------------------------------------------------------------------------
 
-def task_selection(run):
-    """Per robot type: the share of its task choices that were landmark localization (first attempts only)."""
+def task_selection(run, from_tick=0):
+    """Per robot type: the share of its task choices that were landmark localization (first attempts only),
+    counting reports made at or after from_tick."""
     counts = {}
     for i, rows in run["reports"].items():
         kind = run["types"][i]
         c = counts.setdefault(kind, [0, 0])
         for row in rows:
-            if int(row.get("attempt", 0) or 0) > 0:
+            if int(row.get("attempt", 0) or 0) > 0 or int(row["tick"]) < from_tick:
                 continue
             c[0 if row.get("chosen_task", row["task"]) == "landmark" else 1] += 1
     return {k: (v[0] / (v[0] + v[1]) if v[0] + v[1] else float("nan")) for k, v in counts.items()}
@@ -367,6 +370,11 @@ def analyse(exp, out, reps):
             per = [task_selection(r) for r in rs]
             res["landmark_choice_share"] = {k: stats([p.get(k, float("nan")) for p in per])
                                             for k in sorted({k for p in per for k in p})}
+            # After the first half of the run: the bandits have had time to learn (Q-values start at 0).
+            half = exp["_scenario"].get("time", {}).get("duration_ticks", 18000) // 2
+            per = [task_selection(r, half) for r in rs]
+            res["landmark_choice_share_second_half"] = {k: stats([p.get(k, float("nan")) for p in per])
+                                                        for k in sorted({k for p in per for k in p})}
         if "consensus_error" in exp["analyses"]:
             after = exp["paper"].get("consensus_error", {}).get("after_confirmation", 10)
             errs = [consensus_errors(r) for r in rs]
@@ -459,16 +467,20 @@ def comparisons(exp, results):
     """Rows (what, paper, measured, verdict) for the report."""
     rows, v, paper = [], results["variants"], exp["paper"]
     ts = paper.get("task_selection")
-    if ts and ts["variant"] in v and "landmark_choice_share" in v[ts["variant"]]:
-        share = v[ts["variant"]]["landmark_choice_share"]
+    for key, when in (("landmark_choice_share", "whole run"), ("landmark_choice_share_second_half", "second half")):
+        if not (ts and ts["variant"] in v and key in v[ts["variant"]]):
+            continue
+        share = v[ts["variant"]][key]
         ld, hd = share.get("low_drift"), share.get("high_drift")
         if ld:
-            rows.append(("low-drift robots choosing landmark localization", f"{ts['low_drift_landmark']:.1%}",
-                         fmt(ld, 100, "%"), "agrees" if ld["mean"] >= 0.8 else "differs"))
+            rows.append((f"low-drift robots choosing landmark localization ({ts['variant']}, {when})",
+                         f"{ts['low_drift_landmark']:.1%}", fmt(ld, 100, "%"),
+                         "agrees" if ld["mean"] >= 0.8 else "differs"))
         if hd:
             free = {**hd, "mean": 1 - hd["mean"]}
-            rows.append(("high-drift robots choosing free space", f"{ts['high_drift_free_space']:.1%}",
-                         fmt(free, 100, "%"), "agrees" if free["mean"] >= 0.8 else "differs"))
+            rows.append((f"high-drift robots choosing free space ({ts['variant']}, {when})",
+                         f"{ts['high_drift_free_space']:.1%}", fmt(free, 100, "%"),
+                         "agrees" if free["mean"] >= 0.8 else "differs"))
     ce = paper.get("consensus_error")
     if ce and "better" in ce and ce["better"] in v and ce["worse"] in v:
         b, w = v[ce["better"]].get("error_after_nth_m"), v[ce["worse"]].get("error_after_nth_m")

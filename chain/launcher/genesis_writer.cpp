@@ -110,12 +110,15 @@ Result<GenesisPlan> make_genesis(const GenesisOptions& o) {
                    {"swarm_size", robots},
                    {"per_robot_balance", to_string(o.tokens_per_robot)}};
         if (scenario) {
-            // scenarios/README.md: chain.cluster_radius_m is the contract's clustering tolerance.
-            const auto radius_um = static_cast<int64_t>(std::llround(scenario->chain.cluster_radius_m * 1e6));
-            tt["root_tolerance_um"] = radius_um;
-            tt["landmark_tolerance_um"] = radius_um;
-            // Paper V-B: a confirmed landmark leaves the consensus set soon after confirmation when it moves.
-            if (scenario->landmarks.relocate_on_confirm) tt["removal_delay_blocks"] = 1;
+            // scenarios/README.md: chain.link_tolerance_m is the contract's end-point link tolerance.
+            const auto tolerance_um = static_cast<int64_t>(std::llround(scenario->chain.link_tolerance_m * 1e6));
+            tt["root_tolerance_um"] = tolerance_um;
+            tt["landmark_tolerance_um"] = tolerance_um;
+            tt["distance_scale_um"] = std::max<int64_t>(1, std::llround(scenario->chain.distance_scale_m * 1e6));
+            // Paper V-B: in the small arena a confirmed landmark leaves the consensus set soon after confirmation.
+            const uint64_t removal = scenario->chain.consensus_removal_blocks.value_or(
+                scenario->landmarks.relocate_on_confirm ? 1 : 0);
+            if (removal > 0) tt["removal_delay_blocks"] = removal;
         }
         native.push_back({{"kind", natives::kTaskTreeKind}, {"address", natives::task_tree_address().hex()},
                           {"params", tt}});

@@ -405,7 +405,7 @@ class Runner {
     }
 
     /// Reads LandmarkConfirmed logs of the task tree from node 0 (up to the block `head` when given, else to the
-    /// latest block), matches each to the nearest unconfirmed true landmark and sends ConfirmLandmark.
+    /// latest block), matches each to the nearest true landmark and sends ConfirmLandmark for a first confirmation.
     void process_confirmations(std::optional<Hash> head) {
         if (!chain_ || !rpc_) return;
         uint64_t to = 0;
@@ -440,11 +440,13 @@ class Runner {
             c.x_m = static_cast<double>(word_to_int64(bytes_view{data->data(), 32})) / 1e6;
             c.y_m = static_cast<double>(word_to_int64(bytes_view{data->data() + 32, 32})) / 1e6;
             c.sent_tick = tick_;
-            // Nearest true landmark not yet confirmed; the error is the paper's consensus error (distance to it).
+            // The nearest true landmark in the world; the error is the paper's consensus error (distance to it).
+            // Unconfirmed ones first: where landmarks relocate, a confirmed one is about to move away. Where they
+            // stay (the bundled small arena), the same landmark is confirmed again after it left the consensus set.
             const TrueLandmark* best = nullptr;
             double best_d = 0;
             for (const auto& [lid, l] : landmarks_) {
-                if (l.confirmed) continue;
+                if (l.confirmed && scenario_.landmarks.relocate_on_confirm) continue;
                 const double d = std::hypot(l.x_m - c.x_m, l.y_m - c.y_m);
                 if (!best || d < best_d) {
                     best = &l;
@@ -454,8 +456,10 @@ class Runner {
             if (best && best_d <= scenario_.landmarks.visible_range_m) {
                 c.true_id = best->id;
                 c.error_m = best_d;
-                landmarks_[best->id].confirmed = true;
-                (void)control_->send(proto::Message{proto::ConfirmLandmark{best->id}});
+                if (!best->confirmed) {
+                    landmarks_[best->id].confirmed = true;
+                    (void)control_->send(proto::Message{proto::ConfirmLandmark{best->id}});
+                }
             } else if (best) {
                 c.error_m = best_d;  // no true landmark close enough: recorded, not confirmed in the world
             }

@@ -1,5 +1,6 @@
 #include "robots/behaviour/task_fsm.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -166,14 +167,14 @@ std::optional<Point2> TaskFsm::clearance_goal(Point2 p, double yaw_rad, const Fs
     return std::nullopt;
 }
 
-void TaskFsm::emit(Point2 position, Task chosen, uint32_t attempt, FsmOutput& out) {
+void TaskFsm::emit(Point2 position, Task chosen, Task observed, uint32_t attempt, FsmOutput& out) {
     ReportRequest r;
     r.request_id = next_request_id_++;
     r.x_um = to_um(position.x_m);
     r.y_um = to_um(position.y_m);
     r.chosen_task = chosen;
     // Paper V-B: the malicious robot misclassifies landmarks as free space and free space as landmarks.
-    r.task = config_.misreport ? other(chosen) : chosen;
+    r.task = config_.misreport ? other(observed) : observed;
     r.attempt = attempt;
     if (outstanding_.size() >= kMaxOutstanding) outstanding_.erase(outstanding_.begin());
     outstanding_.emplace(r.request_id, chosen);
@@ -189,8 +190,14 @@ void TaskFsm::localize(const FsmInput& in, FsmOutput& out) {
         enter(FsmState::kScout);
         return;
     }
-    std::erase_if(own_landmark_reports_,
-                  [this](const OwnReport& r) { return tick_ - r.tick > config_.own_report_memory_ticks; });
+    const double o2 = config_.own_report_exclusion_radius_m * config_.own_report_exclusion_radius_m;
+    std::erase_if(own_landmark_reports_, [&](const OwnReport& r) {
+        if (tick_ - r.tick > config_.own_report_memory_ticks) return true;
+        for (const Point2& g : in.consensus) {
+            if (distance_sq(r.position, g) <= o2) return true;
+        }
+        return false;
+    });
     const Point2 here = in.pose.position();
 
     // 1. A landmark the robot itself can see (or was driving to and still has in its map).
@@ -221,7 +228,7 @@ void TaskFsm::localize(const FsmInput& in, FsmOutput& out) {
         if (target->visible && inside && target->observations >= config_.min_landmark_observations &&
             std::abs(target->position.x_m) < kMaxCoordinateM && std::abs(target->position.y_m) < kMaxCoordinateM) {
             own_landmark_reports_.push_back({target->position, tick_});
-            emit(target->position, Task::kLandmark, 0, out);
+            emit(target->position, Task::kLandmark, Task::kLandmark, 0, out);
             out.motion = walk(MotionMode::kRandomWalk);
             enter(FsmState::kReport);
             return;
@@ -263,6 +270,19 @@ void TaskFsm::localize(const FsmInput& in, FsmOutput& out) {
             // Arrived and saw nothing to localize: the proposal is not ours to confirm.
             visited_proposals_.insert(proposal->id);
             target_proposal_.reset();
+            const Point2 centre = proposal->centre;
+            const double v2 = config_.proposal_vote_radius_m * config_.proposal_vote_radius_m;
+            const bool landmark_near = std::any_of(in.landmarks.begin(), in.landmarks.end(), [&](const LandmarkView& l) {
+                return distance_sq(l.position, centre) <= v2;
+            });
+            if (config_.vote_on_proposals && !landmark_near && std::abs(centre.x_m) < kMaxCoordinateM &&
+                std::abs(centre.y_m) < kMaxCoordinateM) {
+                // No landmark here: vote the proposal down with a free-space report at its centre.
+                emit(centre, Task::kLandmark, Task::kFreeSpace, 0, out);
+                out.motion = walk(MotionMode::kRandomWalk);
+                enter(FsmState::kReport);
+                return;
+            }
             out.motion = walk(MotionMode::kGrfAscent);
             return;
         }
@@ -291,7 +311,7 @@ void TaskFsm::explore(const FsmInput& in, FsmOutput& out) {
     }
     if (ticks_in_state_ < config_.free_space_walk_ticks) return;
     if (!(std::abs(here.x_m) < kMaxCoordinateM) || !(std::abs(here.y_m) < kMaxCoordinateM)) return;
-    emit(here, Task::kFreeSpace, 0, out);
+    emit(here, Task::kFreeSpace, Task::kFreeSpace, 0, out);
     out.motion = walk(MotionMode::kRandomWalk);
     enter(FsmState::kReport);
 }

@@ -78,12 +78,24 @@ struct FsmConfig {
     /// Reaching an open landmark proposal's centre (by estimate) within this radius without localizing a
     /// landmark marks the proposal visited; it is not navigated to again.
     double proposal_arrival_radius_m = 0.05;
+    /// Verification (paper §III: "robots submit reports that contain information on whether existing proposals
+    /// should be part of the consensus set"): a robot that reaches a proposal and has no landmark of its map
+    /// within proposal_vote_radius_m of the centre reports free space at the centre, a vote against it in the
+    /// weighted voting game. Without these votes a wrong proposal keeps its deposits forever, and floor(1/q_r)
+    /// of them block every new proposal.
+    bool vote_on_proposals = true;
+    double proposal_vote_radius_m = 0.15;
     /// Landmarks within this distance of a consensus-set entry are known: not reported again.
     double consensus_exclusion_radius_m = 0.1;
     /// Landmarks within this distance of one of the robot's own landmark reports of the last
-    /// own_report_memory_ticks ticks are not reported again, and proposals there are not navigated to.
+    /// own_report_memory_ticks ticks are not reported again, and proposals there are not navigated to. The
+    /// default 0 lets a robot report a landmark again at each visit (paper Fig. 4: each Landmark Localization
+    /// ends in a report), which is how a few robots verify a proposal and the small arena confirms its three
+    /// landmarks again and again (a cluster needs 2/3 q_r T of deposits, about ten reports at the start). An own
+    /// report is forgotten earlier once a consensus-set entry lies within this distance of it (it was settled),
+    /// so that after the small arena's removal from the consensus set the landmark is localized again.
     double own_report_exclusion_radius_m = 0.1;
-    uint32_t own_report_memory_ticks = 3000;
+    uint32_t own_report_memory_ticks = 0;
 };
 
 /// One landmark of the robot's EKF map.
@@ -186,7 +198,8 @@ class TaskFsm {
     void localize(const FsmInput& in, FsmOutput& out);
     void explore(const FsmInput& in, FsmOutput& out);
     void report(FsmOutput& out);
-    void emit(Point2 position, Task chosen, uint32_t attempt, FsmOutput& out);
+    /// Sends a report of `observed` at `position` for the arm `chosen` (they differ for a proposal vote).
+    void emit(Point2 position, Task chosen, Task observed, uint32_t attempt, FsmOutput& out);
     [[nodiscard]] bool landmark_known(Point2 p, std::span<const Point2> consensus) const;
     [[nodiscard]] bool far_from_landmarks(Point2 p, const FsmInput& in) const;
     /// A goal outside the free-space clearance of every known landmark near `p`, nullopt if none is found.

@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
     app.add_option("--key", o.key_file, "key file: {\"privateKey\": \"0x..\"} or 64 hex digits (required with the chain)");
     app.add_option("--task-tree", task_tree, "task-tree contract address")->capture_default_str();
     app.add_option("--scenario", o.scenario_file, "scenario JSON; checked against the simulator's robot type for --id");
-    app.add_option("--seed", o.seed, "seed of the controller's random choices")->capture_default_str();
+    app.add_option("--seed", o.seed, "the run's seed; the controller's random choices use it with --id")->capture_default_str();
     app.add_option("--out", o.out_dir, "output directory (ticks.csv, reports.csv, rewards.csv, ...)")->required();
     app.add_option("--log-level", log_level, "debug, info, warn or error")->capture_default_str();
     app.add_option("--peer-dir", o.peer_dir, "W-MSR belief directory shared by the robots (default OUT/../wmsr-beliefs)");

@@ -12,6 +12,7 @@
 
 #include "robots/behaviour/wmsr.hpp"
 #include "robots/client/chain_client.hpp"
+#include "robots/common/rng.hpp"
 #include "robots/controller/robot_core.hpp"
 #include "robots/runtime/belief_board.hpp"
 #include "robots/runtime/outputs.hpp"
@@ -98,6 +99,7 @@ class Robot {
     std::vector<Point2> grf_points_;
     std::vector<Point2> merged_beliefs_;
     bool chain_was_reachable_ = true;
+    uint64_t robot_seed_ = 0;  ///< derived from the run's seed and the robot id
     uint64_t ticks_ = 0;
     uint64_t rewards_seen_ = 0;
     uint64_t landmarks_confirmed_seen_ = 0;
@@ -147,7 +149,10 @@ int Robot::start() {
                      o_.scenario_file + " but " + std::string(to_string(*kind)) +
                      " in the simulator's scenario (different scenario files?)");
     }
-    auto setup = setup_from_scenario(welcome_.scenario_json, *kind, o_.seed, o_.overrides);
+    // One stream per robot: the run's seed with the robot's id, so robots of one run differ (speed, task draws,
+    // walks) and a run stays a pure function of its seed.
+    robot_seed_ = Rng(o_.seed).fork(0x524f424f54ull + o_.id).next_u64();
+    auto setup = setup_from_scenario(welcome_.scenario_json, *kind, robot_seed_, o_.overrides);
     if (!setup) return error(setup.error().message);
     setup_ = std::move(*setup);
 
@@ -261,7 +266,7 @@ int Robot::on_frame(const proto::SensorFrame& f) {
         cov(0, 0) = pv;
         cov(1, 1) = pv;
         cov(2, 2) = hv;
-        core_.emplace(setup_.core, o_.seed, Pose2{f.position_x_m, f.position_y_m, f.position_yaw_rad}, cov);
+        core_.emplace(setup_.core, robot_seed_, Pose2{f.position_x_m, f.position_y_m, f.position_yaw_rad}, cov);
     }
     SensorInput sensors;
     sensors.odometry = {f.odometry_linear_mps, f.odometry_angular_radps, dt, (f.flags & proto::kFrameCollided) != 0};

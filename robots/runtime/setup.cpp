@@ -88,9 +88,18 @@ Result<RobotSetup> setup_from_scenario(std::string_view scenario_json, RobotKind
         c.navigator.controller.max_speed_mps = vmin + (vmax - vmin) * rng.fork(7).uniform01();
         c.navigator.controller.max_turn_radps = std::min(c.navigator.controller.max_turn_radps,
                                                          number(body, "max_angular_radps", "robots.body."));
-        // Paper V-C: where confirmed landmarks stay put, robots freeze them in their maps; in the small arena a
-        // confirmed landmark moves away, so pinning the old place would only mislead the filter.
-        c.freeze_confirmed_landmarks = !at(landmarks, "relocate_on_confirm", "landmarks.").get<bool>();
+        // Paper V-C: where confirmed landmarks stay put in the consensus set, robots freeze them in their maps. A
+        // landmark that moves away, or leaves the consensus set to be localized again (the small arena), is not
+        // pinned: the old place would mislead the filter, or be copied into the next reports.
+        const bool relocates = at(landmarks, "relocate_on_confirm", "landmarks.").get<bool>();
+        bool leaves_consensus = relocates;
+        if (chain.contains("consensus_removal_blocks")) {
+            const json& r = chain.at("consensus_removal_blocks");
+            if (!r.is_number_unsigned() && !r.is_number_integer())
+                throw std::runtime_error("chain.consensus_removal_blocks: must be an integer");
+            leaves_consensus = r.get<int64_t>() > 0;
+        }
+        c.freeze_confirmed_landmarks = !relocates && !leaves_consensus;
         c.freeze_radius_m = number(chain, "cluster_radius_m", "chain.");
         return out;
     } catch (const std::exception& e) {

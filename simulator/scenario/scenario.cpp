@@ -120,6 +120,7 @@ class ObjectReader {
             throw FieldError{path_.empty() ? "(top level)" : path_, "must be an object, got " + show(j_)};
     }
 
+    bool has(std::string_view key) const { return j_.contains(key); }
     const Json* take(std::string_view key) {
         known_.emplace(key);
         auto it = j_.find(std::string(key));
@@ -321,6 +322,13 @@ void read_scenario(const Json& root, Scenario& s) {
         r.boolean("enabled", s.chain.enabled);
         r.string("contract", s.chain.contract);
         r.number("cluster_radius_m", s.chain.cluster_radius_m);
+        r.number("link_tolerance_m", s.chain.link_tolerance_m);
+        r.number("distance_scale_m", s.chain.distance_scale_m);
+        if (r.has("consensus_removal_blocks")) {
+            uint64_t removal = 0;
+            r.integer("consensus_removal_blocks", removal);
+            s.chain.consensus_removal_blocks = removal;
+        }
         r.finish();
     }
     if (const Json* v = top.take("controller")) {
@@ -459,6 +467,12 @@ void validate_all(const Scenario& s) {
     require(s.chain.contract == "H" || s.chain.contract == "M", "chain.contract",
             "must be \"H\" (task tree) or \"M\" (mission-reward baseline), got \"" + s.chain.contract + "\"");
     positive(s.chain.cluster_radius_m, "chain.cluster_radius_m");
+    positive(s.chain.link_tolerance_m, "chain.link_tolerance_m");
+    require(s.chain.link_tolerance_m <= 1.0, "chain.link_tolerance_m", "must be at most 1 m");
+    require(s.chain.distance_scale_m >= 1e-6 && s.chain.distance_scale_m <= 1000.0, "chain.distance_scale_m",
+            "must be in [0.000001, 1000] m");
+    require(!s.chain.consensus_removal_blocks || *s.chain.consensus_removal_blocks <= 1'000'000'000,
+            "chain.consensus_removal_blocks", "must be at most 1000000000");
 
     const auto& c = s.controller;
     require(c.navigation == "grf" || c.navigation == "random", "controller.navigation",
@@ -631,7 +645,10 @@ std::string to_json(const Scenario& s) {
         j["robots"] = robots;
         j["chain"] = {{"enabled", s.chain.enabled},
                       {"contract", s.chain.contract},
-                      {"cluster_radius_m", s.chain.cluster_radius_m}};
+                      {"cluster_radius_m", s.chain.cluster_radius_m},
+                      {"link_tolerance_m", s.chain.link_tolerance_m},
+                      {"distance_scale_m", s.chain.distance_scale_m}};
+        if (s.chain.consensus_removal_blocks) j["chain"]["consensus_removal_blocks"] = *s.chain.consensus_removal_blocks;
         j["controller"] = {{"navigation", s.controller.navigation},
                            {"epsilon", s.controller.epsilon},
                            {"speed_min_mps", s.controller.speed_min_mps},

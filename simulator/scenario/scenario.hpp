@@ -7,6 +7,7 @@
 /// message names the field ("landmarks.visible_range_m: must be > 0 (got -1)").
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -97,6 +98,13 @@ struct Scenario {
         bool enabled = true;
         std::string contract = "H";
         double cluster_radius_m = 0.1;
+        /// The contract's end-point link tolerance (root and landmark nodes); see scenarios/README.md.
+        double link_tolerance_m = 0.025;
+        /// Eq. 4's distance scale: d = min(|report - centre| / distance_scale_m, 1); see scenarios/README.md.
+        double distance_scale_m = 0.01;
+        /// Blocks a confirmed landmark stays in the consensus set; 0: for good. Unset: 1 when landmarks
+        /// relocate on confirmation, else 0.
+        std::optional<uint64_t> consensus_removal_blocks;
     } chain;
 
     struct Controller {

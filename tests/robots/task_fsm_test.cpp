@@ -160,7 +160,9 @@ TEST(TaskFsmTest, LocalizationWaitsForRangeObservationsVisibilityAndConfidence) 
 }
 
 TEST(TaskFsmTest, LocalizationIgnoresLandmarksInTheConsensusSetOrAlreadyReported) {
-    TaskFsm fsm = make_fsm(Task::kLandmark);
+    FsmConfig c = test_config();
+    c.own_report_memory_ticks = 3000;
+    TaskFsm fsm = make_fsm(Task::kLandmark, c);
     Scene scene;
     leave_scout(fsm, scene);
     scene.landmarks = {visible_landmark(3, {1.05, 1.0})};
@@ -190,18 +192,82 @@ TEST(TaskFsmTest, LocalizationNavigatesToTheNearestOpenLandmarkProposal) {
     EXPECT_EQ(out.motion.goal.x_m, 0.5);  // proposal 1 is free space, 3 is nearer than 2
 }
 
-TEST(TaskFsmTest, ArrivingAtAProposalWithoutALandmarkMarksItVisited) {
+TEST(TaskFsmTest, ArrivingAtAProposalWithoutALandmarkVotesItDownOnce) {
     TaskFsm fsm = make_fsm(Task::kLandmark);
     Scene scene;
     leave_scout(fsm, scene);
     scene.proposals = {{2, {1.8, 1.0}, true}, {3, {0.5, 1.0}, true}};
     scene.pose = {0.52, 1.0, 0.0};
     FsmOutput out = fsm.step(scene.input());
+    // A free-space report at the proposal's centre, made for the landmark-localization arm.
+    ASSERT_TRUE(out.report);
+    EXPECT_EQ(out.report->task, Task::kFreeSpace);
+    EXPECT_EQ(out.report->chosen_task, Task::kLandmark);
+    EXPECT_EQ(out.report->x_um, 500000);
+    EXPECT_EQ(out.report->y_um, 1000000);
+    EXPECT_EQ(out.state, FsmState::kReport);
+    scene.outcomes = {{out.report->request_id, ReportStatus::kIncluded, 7}};
+    EXPECT_EQ(fsm.step(scene.input()).state, FsmState::kScout);
+    scene.outcomes.clear();
+    leave_scout(fsm, scene);
+    out = fsm.step(scene.input());
+    EXPECT_FALSE(out.report);
+    EXPECT_EQ(out.motion.mode, MotionMode::kGoTo);
+    EXPECT_EQ(out.motion.goal.x_m, 1.8);  // 3 is not revisited
+}
+
+TEST(TaskFsmTest, ArrivingAtAProposalNextToAMappedLandmarkDoesNotVote) {
+    TaskFsm fsm = make_fsm(Task::kLandmark);
+    Scene scene;
+    leave_scout(fsm, scene);
+    // The landmark 12 cm from the proposal is in the consensus set (so not localized again), the proposal is
+    // outside the consensus exclusion radius: the robot goes there, sees a landmark near it and does not vote.
+    scene.landmarks = {visible_landmark(4, {0.62, 1.0})};
+    scene.consensus = {{0.62, 1.0}};
+    scene.proposals = {{2, {1.8, 1.0}, true}, {3, {0.5, 1.0}, true}};
+    scene.pose = {0.52, 1.0, 0.0};
+    FsmOutput out = fsm.step(scene.input());
+    EXPECT_FALSE(out.report);
     EXPECT_EQ(out.state, FsmState::kLandmarkLocalization);
     EXPECT_EQ(out.motion.mode, MotionMode::kGrfAscent);
     out = fsm.step(scene.input());
     EXPECT_EQ(out.motion.mode, MotionMode::kGoTo);
-    EXPECT_EQ(out.motion.goal.x_m, 1.8);  // 3 is not revisited
+    EXPECT_EQ(out.motion.goal.x_m, 1.8);
+}
+
+TEST(TaskFsmTest, AnOwnReportIsForgottenOnceItsLandmarkIsConfirmed) {
+    FsmConfig c = test_config();
+    c.own_report_memory_ticks = 3000;
+    TaskFsm fsm = make_fsm(Task::kLandmark, c);
+    Scene scene;
+    leave_scout(fsm, scene);
+    scene.landmarks = {visible_landmark(3, {1.05, 1.0})};
+    FsmOutput out = fsm.step(scene.input());
+    ASSERT_TRUE(out.report);
+    scene.outcomes = {{out.report->request_id, ReportStatus::kIncluded, 100}};
+    EXPECT_EQ(fsm.step(scene.input()).state, FsmState::kScout);
+    scene.outcomes.clear();
+    leave_scout(fsm, scene);
+    EXPECT_FALSE(fsm.step(scene.input()).report);  // remembered: not reported again
+    // Confirmed (in the consensus set for a while), then removed from it: localized again.
+    scene.consensus = {{1.051, 1.0}};
+    EXPECT_FALSE(fsm.step(scene.input()).report);
+    scene.consensus.clear();
+    EXPECT_TRUE(fsm.step(scene.input()).report);
+}
+
+TEST(TaskFsmTest, WithoutOwnReportMemoryALandmarkIsReportedAgainAfterItsReport) {
+    TaskFsm fsm = make_fsm(Task::kLandmark);  // the default: own_report_memory_ticks = 0
+    Scene scene;
+    leave_scout(fsm, scene);
+    scene.landmarks = {visible_landmark(3, {1.05, 1.0})};
+    FsmOutput out = fsm.step(scene.input());
+    ASSERT_TRUE(out.report);
+    scene.outcomes = {{out.report->request_id, ReportStatus::kIncluded, 100}};
+    EXPECT_EQ(fsm.step(scene.input()).state, FsmState::kScout);
+    scene.outcomes.clear();
+    leave_scout(fsm, scene);
+    EXPECT_TRUE(fsm.step(scene.input()).report);
 }
 
 TEST(TaskFsmTest, LocalizationWithNothingToGoToSearchesTheGrf) {

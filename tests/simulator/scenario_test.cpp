@@ -45,8 +45,8 @@ TEST(ScenarioTest, ShippedScenariosLoad) {
         ArenaShape shape;
         bool relocate;
     };
-    for (const Case& c : {Case{"small-arena.json", 10, 5, 0, ArenaShape::kSquare, true},
-                          Case{"small-arena-malicious.json", 10, 4, 1, ArenaShape::kSquare, true},
+    for (const Case& c : {Case{"small-arena.json", 10, 5, 0, ArenaShape::kSquare, false},
+                          Case{"small-arena-malicious.json", 10, 4, 1, ArenaShape::kSquare, false},
                           Case{"large-arena.json", 10, 5, 0, ArenaShape::kThreeAreas, false},
                           Case{"tiny.json", 2, 1, 0, ArenaShape::kSquare, true}}) {
         SCOPED_TRACE(c.file);
@@ -66,6 +66,10 @@ TEST(ScenarioTest, ShippedSmallArenaIsTheDefault) {
     ASSERT_TRUE(file) << file.error().message;
     Scenario defaults;
     defaults.description = file->description;
+    // The two choices scenarios/README.md documents for the bundled small arena: its landmarks stay where they
+    // are and leave the consensus set one block after each confirmation.
+    defaults.landmarks.relocate_on_confirm = false;
+    defaults.chain.consensus_removal_blocks = 1;
     EXPECT_EQ(to_json(*file), to_json(defaults));
 }
 

@@ -192,13 +192,21 @@ DriveResult drive(uint16_t port, uint32_t robots) {
 }
 
 TEST(SimBinaryTest, FifteenRobotsTenThousandTicksTwiceGiveIdenticalOutput) {
+    // The small arena with landmarks that move on confirmation (the bundled file keeps them in place).
+    std::string text = read_file(scenario("small-arena.json"));
+    const std::string off = "\"relocate_on_confirm\": false";
+    const size_t at = text.find(off);
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, off.size(), "\"relocate_on_confirm\": true");
+    const std::string relocating = temp_path("small-arena-relocating.json");
+    std::ofstream(relocating) << text;
     std::string truth[2];
     DriveResult results[2];
     for (int run = 0; run < 2; ++run) {
         truth[run] = temp_path("truth-" + std::to_string(run) + ".csv");
         auto sim =
             SimProcess::start(kBinary,
-                              {"--scenario", scenario("small-arena.json"), "--port", "0", "--duration-ticks", "10000",
+                              {"--scenario", relocating, "--port", "0", "--duration-ticks", "10000",
                                "--sample-every", "1", "--clock-clients", "1", "--truth-out", truth[run]},
                               temp_path("stderr-" + std::to_string(run) + ".log"));
         ASSERT_TRUE(sim);

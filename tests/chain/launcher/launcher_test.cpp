@@ -94,7 +94,8 @@ TEST(GenesisWriterTest, ScenarioGivesRobotsPeriodAndMode) {
     const std::string dir = temp_dir("scenario");
     const std::string path = write_scenario(
         dir, R"({"seed":5,"time":{"block_period_ms":3000},"robots":{"low_drift":2,"high_drift":1,"malicious":1},
-                 "chain":{"contract":"M","cluster_radius_m":0.05}})");
+                 "chain":{"contract":"M","link_tolerance_m":0.05,"distance_scale_m":0.02,
+                          "consensus_removal_blocks":3}})");
     GenesisOptions o;
     o.scenario_path = path;
     auto plan = make_genesis(o);
@@ -106,6 +107,9 @@ TEST(GenesisWriterTest, ScenarioGivesRobotsPeriodAndMode) {
     if (plan->has_task_tree) {
         EXPECT_EQ(plan->genesis["native"][1]["params"]["mode"], "M");
         EXPECT_EQ(plan->genesis["native"][1]["params"]["root_tolerance_um"], 50000);
+        EXPECT_EQ(plan->genesis["native"][1]["params"]["landmark_tolerance_um"], 50000);
+        EXPECT_EQ(plan->genesis["native"][1]["params"]["distance_scale_um"], 20000);
+        EXPECT_EQ(plan->genesis["native"][1]["params"]["removal_delay_blocks"], 3);
     }
     o.mode = "H";  // the flag wins over the scenario
     auto h = make_genesis(o);
