@@ -134,6 +134,8 @@ class ChainClient {
     [[nodiscard]] uint64_t next_nonce() const noexcept { return next_nonce_; }
     /// The head the client last read.
     [[nodiscard]] uint64_t head_number() const noexcept { return scanned_to_; }
+    /// True when a poll has work beyond reading the head: a report to send or an outcome to deliver.
+    [[nodiscard]] bool has_local_work() const noexcept;
 
   private:
     enum class TxState : uint8_t { kUnsent, kSent, kIncluded, kDropped };
@@ -155,8 +157,7 @@ class ChainClient {
     void follow_reports(ChainUpdate& up);
     /// Follows the head given (already read) or reads it; false when the node is unreachable.
     bool follow_head(ChainUpdate& up, std::optional<BlockInfo> latest = std::nullopt);
-    /// True when a poll has work beyond reading the head: a report to send or an outcome to deliver.
-    [[nodiscard]] bool has_local_work() const noexcept;
+
     void rollback(uint64_t fork, ChainUpdate& up);
     void scan_logs(uint64_t from, uint64_t to, ChainUpdate& up);
     void read_views(ChainUpdate& up);

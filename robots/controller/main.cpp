@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
     app.add_option("--out", o.out_dir, "output directory (ticks.csv, reports.csv, rewards.csv, ...)")->required();
     app.add_option("--log-level", log_level, "debug, info, warn or error")->capture_default_str();
     app.add_option("--peer-dir", o.peer_dir, "W-MSR belief directory shared by the robots (default OUT/../wmsr-beliefs)");
-    app.add_option("--chain-poll-ticks", o.chain_poll_ticks, "poll the node every N ticks")->capture_default_str();
+    app.add_option("--chain-poll-ticks", o.chain_poll_ticks, "realtime: poll the node every N ticks (lockstep polls at each slot)")->capture_default_str();
     app.add_option("--wmsr-every-ticks", o.wmsr_every_ticks, "W-MSR exchange period in ticks")->capture_default_str();
     app.add_option("--max-resubmits", max_resubmits, "resubmissions of a dropped report before giving up (default 2)");
     app.add_option("--report-timeout-ticks", report_timeout,

@@ -284,7 +284,13 @@ int Robot::on_frame(const proto::SensorFrame& f) {
     local_outcomes_.clear();
     in.balance = std::numeric_limits<double>::quiet_NaN();
     if (chain_) {
-        if (f.tick % std::max<uint32_t>(1, o_.chain_poll_ticks) == 0) {
+        bool poll_now = f.tick % std::max<uint32_t>(1, o_.chain_poll_ticks) == 0;
+        if (welcome_.mode == 0 && welcome_.ticks_per_slot > 0) {
+            // Lockstep: the head changes only at slot boundaries (the simulator starts a slot's first tick after
+            // every node imported the slot's block), so a poll in between could only find what the last one did.
+            poll_now = f.tick % welcome_.ticks_per_slot == 0 || chain_->has_local_work();
+        }
+        if (poll_now) {
             poll_chain(f.tick, in);
         } else {
             in.proposals = chain_->proposals();
