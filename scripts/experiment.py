@@ -231,10 +231,13 @@ def load_run(rdir, scenario):
         raise ExperimentError(f"{rdir}: {e}")
     run = {"dir": rdir, "summary": summary, "scenario": scenario, "types": robot_types(scenario)}
     run["lifetimes"], run["sim_confirmed"], run["ms_per_tick"], poses = truth_landmarks(rdir)
-    run["ticks"], run["reports"] = {}, {}
+    run["ticks"], run["reports"], run["wmsr"] = {}, {}, {}
     for i in range(len(run["types"])):
         t = robot_file(rdir, i, "ticks")
         r = robot_file(rdir, i, "reports")
+        w = robot_file(rdir, i, "wmsr")
+        if w:
+            run["wmsr"][i] = read_csv(w)
         if t:
             rows = read_csv(t)
             # The controller's frames carry no ground truth: its pose error is its EKF estimate against the
@@ -287,9 +290,27 @@ def series_by_type(run, column, every=50):
 
 
 def consensus_errors(run):
-    """Distance from each confirmed landmark to the nearest true landmark alive at that tick, in order."""
+    """Distance from each confirmed landmark to the nearest true landmark alive at that tick, in order. A run
+    without a chain (the W-MSR baseline) has no confirmations: its errors are those of the honest robots'
+    merged maps at their last exchange (wmsr_errors)."""
+    if not run["summary"].get("confirmations") and run["wmsr"]:
+        return wmsr_errors(run)
     return [e if e is not None else nearest_error(run["lifetimes"], t, x, y)
             for (t, x, y, e) in run["confirmations"]]
+
+
+def wmsr_errors(run):
+    """W-MSR baseline: for every non-malicious robot, the distance from each landmark of its merged map at its
+    last exchange to the nearest true landmark, in robot order."""
+    out = []
+    for i, rows in sorted(run["wmsr"].items()):
+        if run["types"][i] == "malicious" or not rows:
+            continue
+        last = max(int(r["tick"]) for r in rows)
+        for r in rows:
+            if int(r["tick"]) == last:
+                out.append(nearest_error(run["lifetimes"], last, float(r["merged_x_m"]), float(r["merged_y_m"])))
+    return out
 
 
 def discovery_times(run):

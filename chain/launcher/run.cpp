@@ -480,7 +480,25 @@ class Runner {
         return "";
     }
 
+    /// Resident set size of a child process in bytes (0 when it has gone).
+    static uint64_t rss_bytes(pid_t pid) {
+        std::ifstream statm("/proc/" + std::to_string(pid) + "/statm");
+        uint64_t size = 0, resident = 0;
+        if (!(statm >> size >> resident)) return 0;
+        return resident * static_cast<uint64_t>(::sysconf(_SC_PAGESIZE));
+    }
+
+    /// Updates the peak of the summed RSS of every process of the run (and per kind).
+    void sample_memory() {
+        uint64_t nodes = 0, robots = 0, sim = sim_ ? rss_bytes(sim_->pid()) : 0;
+        for (auto& n : nodes_) nodes += rss_bytes(n.process.pid());
+        for (auto& r : robots_procs_) robots += rss_bytes(r.pid());
+        const uint64_t total = nodes + robots + sim;
+        if (total > peak_rss_.total) peak_rss_ = {total, nodes, robots, sim};
+    }
+
     void sample() {
+        sample_memory();
         const double wall_s = std::chrono::duration<double>(Clock::now() - started_).count();
         const double sim_s = static_cast<double>(tick_) / scenario_.time.tick_rate_hz;
         const double rtf = realtime_factor(Clock::now());
@@ -642,6 +660,10 @@ class Runner {
                   {"abi", abi_},
                   {"syncAttempts", sync_attempts_},
                   {"slotsWithPendingDisagreement", pending_disagreements_},
+                  {"peakTotalRssMB", static_cast<double>(peak_rss_.total) / 1048576.0},
+                  {"rssAtPeakMB", {{"nodes", static_cast<double>(peak_rss_.nodes) / 1048576.0},
+                                   {"robots", static_cast<double>(peak_rss_.robots) / 1048576.0},
+                                   {"sim", static_cast<double>(peak_rss_.sim) / 1048576.0}}},
                   {"nodes", json::array()},
                   {"logs", json::array()}};
         for (auto& n : nodes_) r["nodes"].push_back(n.rpc_url());
@@ -656,7 +678,8 @@ class Runner {
         std::cerr << "swarm run: " << s["endReason"].get<std::string>() << " at tick " << s["finalTick"] << ", "
                   << last_block_ << " blocks, " << confirmations_.size() << " confirmations, "
                   << std::fixed << std::setprecision(2) << realtime_factor(ended_at_)
-                  << "x real time; results in " << dir_ << "\n";
+                  << "x real time, peak RSS of all processes " << std::setprecision(0)
+                  << static_cast<double>(peak_rss_.total) / 1048576.0 << " MB; results in " << dir_ << "\n";
     }
 
     int fail_with(const std::string& message) {
@@ -664,6 +687,10 @@ class Runner {
         return 1;
     }
 
+    struct RssPeak {
+        uint64_t total = 0, nodes = 0, robots = 0, sim = 0;
+    };
+    RssPeak peak_rss_;  ///< sampled once a second (run.json: wall-clock facts stay out of summary.json)
     RunOptions o_;
     sim::Scenario scenario_;
     bool lockstep_ = true;

@@ -251,7 +251,17 @@ void Robot::exchange_beliefs(uint64_t tick) {
     for (size_t i = 0; i < own.size(); ++i) {
         out_->wmsr(tick, own_estimates[i].id, own[i], merged_beliefs_[i], static_cast<uint32_t>(maps.size()));
     }
-    if (auto r = board_->publish({o_.id, k, {pose.x_m, pose.y_m}, merged_beliefs_}); !r) {
+    std::vector<Point2> published = merged_beliefs_;
+    if (setup_.kind == RobotKind::kMalicious) {
+        // The malicious robot of the baseline lies about every landmark: it publishes each one 0.21 m away
+        // (0.15 m on both axes), inside the 0.3 m association radius, so its beliefs are merged unless W-MSR
+        // discards them.
+        for (Point2& p : published) {
+            p.x_m += 0.15;
+            p.y_m += 0.15;
+        }
+    }
+    if (auto r = board_->publish({o_.id, k, {pose.x_m, pose.y_m}, published}); !r) {
         log_(LogLevel::kWarn, r.error().message);
     }
 }

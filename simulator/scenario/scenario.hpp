@@ -101,7 +101,7 @@ struct Scenario {
         /// The contract's end-point link tolerance (root and landmark nodes); see scenarios/README.md.
         double link_tolerance_m = 0.025;
         /// Eq. 4's distance scale: d = min(|report - centre| / distance_scale_m, 1); see scenarios/README.md.
-        double distance_scale_m = 0.01;
+        double distance_scale_m = 0.005;
         /// Blocks a confirmed landmark stays in the consensus set; 0: for good. Unset: 1 when landmarks
         /// relocate on confirmation, else 0.
         std::optional<uint64_t> consensus_removal_blocks;

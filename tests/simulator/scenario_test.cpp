@@ -48,7 +48,8 @@ TEST(ScenarioTest, ShippedScenariosLoad) {
     for (const Case& c : {Case{"small-arena.json", 10, 5, 0, ArenaShape::kSquare, false},
                           Case{"small-arena-malicious.json", 10, 4, 1, ArenaShape::kSquare, false},
                           Case{"large-arena.json", 10, 5, 0, ArenaShape::kThreeAreas, false},
-                          Case{"tiny.json", 2, 1, 0, ArenaShape::kSquare, true}}) {
+                          Case{"tiny.json", 2, 1, 0, ArenaShape::kSquare, true},
+                          Case{"swarm-100.json", 67, 33, 0, ArenaShape::kSquare, false}}) {
         SCOPED_TRACE(c.file);
         auto s = load_scenario(path_of(c.file));
         ASSERT_TRUE(s) << s.error().message;
