@@ -241,7 +241,12 @@ clique::ForkCandidate Blockchain::candidate(const Entry& e) const {
     return clique::ForkCandidate{e.total_difficulty, e.block.header.number, e.hash, e.sealer.value_or(Address{})};
 }
 
+uint64_t Blockchain::state_window() const noexcept {
+    return std::max<uint64_t>(kStateWindow, 2 * static_cast<uint64_t>(signers_.size()));
+}
+
 void Blockchain::prune_states() {
+    const uint64_t window = state_window();
     const uint64_t head_number = entries_.at(head_).block.header.number;
     for (auto it = entries_.begin(); it != entries_.end();) {
         Entry& e = it->second;
@@ -256,7 +261,7 @@ void Blockchain::prune_states() {
             it = entries_.erase(it);
             continue;
         }
-        if (it->first != head_ && number + kStateWindow < head_number) e.state.reset();
+        if (it->first != head_ && number + window < head_number) e.state.reset();
         ++it;
     }
 }

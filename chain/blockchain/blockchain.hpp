@@ -4,7 +4,7 @@
 /// atomic batch, and the head follows the EIP-3436 fork choice, reorganizing when a side branch wins.
 ///
 /// Memory: without a store every imported block stays in memory; with one, only the kMemoryWindow blocks below
-/// the head do (older ones are read from the store). Post-states are kept for the head and the kStateWindow
+/// the head do (older ones are read from the store). Post-states are kept for the head and the state_window()
 /// blocks below it, so a side branch can be executed when it forks at most that deep. On open() with a store, the head,
 /// its state and the 256 canonical blocks below it are loaded back (no re-execution). Signer votes are not supported
 /// (see clique.hpp).
@@ -56,7 +56,7 @@ enum class [[nodiscard]] ImportError : uint8_t{
     kBadStateRoot,      ///< state root mismatch
     kBadReceiptsRoot,   ///< receipts root mismatch
     kBadLogsBloom,      ///< logs bloom mismatch
-    kStateUnavailable,  ///< the parent's state was pruned (a fork deeper than kStateWindow)
+    kStateUnavailable,  ///< the parent's state was pruned (a fork deeper than state_window())
     kStorage,           ///< the database failed; the block is not imported
 };
 
@@ -116,8 +116,13 @@ struct TxLookup {
 /// One node's chain (see the file comment).
 class Blockchain {
   public:
-    /// Post-states kept below the head.
-    static constexpr uint64_t kStateWindow = 128;
+    /// Post-states kept below the head: a full copy each, so memory grows with the window times the state
+    /// (a task tree holding thousands of reports). Clique's recents rule (EIP-225) stops a minority of k of N
+    /// signers after k blocks, so a competing branch is at most N / 2 blocks long; the window is twice the
+    /// signer count, and at least 32 (state_window()).
+    static constexpr uint64_t kStateWindow = 32;
+    /// The post-state window of this chain: max(kStateWindow, 2 * signers).
+    uint64_t state_window() const noexcept;
     /// With a store, blocks (bodies, receipts, lookups) are held in memory only this far below the head; older
     /// ones are read back from the store on demand. Covers BLOCKHASH's 256 ancestors and the state window.
     static constexpr uint64_t kMemoryWindow = 512;

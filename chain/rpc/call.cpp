@@ -1,6 +1,8 @@
 #include "chain/rpc/call.hpp"
 
 #include <algorithm>
+#include <map>
+#include <memory>
 
 #include "chain/block/execute.hpp"
 #include "chain/execution/transition.hpp"
@@ -48,6 +50,35 @@ Transaction make_transaction(const CallRequest& r, uint64_t chain_id, uint64_t n
     return tx;
 }
 
+/// The head state as the committed store of a call's scratch State: the call then copies only the accounts
+/// and slots it touches, not the whole state (the task tree's storage grows with every report, and robots
+/// make several calls per block). The head state is immutable and read-only here, so concurrent calls may
+/// share it.
+class HeadReader final : public StateReader {
+  public:
+    explicit HeadReader(std::shared_ptr<const State> head) : head_(std::move(head)) {}
+
+    std::optional<AccountData> read_account(const Address& addr) const noexcept override {
+        const Account* acc = head_->find(addr);
+        if (acc == nullptr) return std::nullopt;
+        codes_.emplace(acc->code_hash, acc->code);
+        // Over-approximates (an entry may hold zero): then slots are read here, which returns the right value.
+        return AccountData{acc->nonce, acc->balance, acc->code_hash, !acc->storage.empty()};
+    }
+    uint256 read_storage(const Address& addr, const uint256& key) const noexcept override {
+        return head_->get_storage(addr, key);
+    }
+    std::shared_ptr<const bytes> read_code(const Hash& code_hash) const noexcept override {
+        const auto it = codes_.find(code_hash);
+        return it != codes_.end() ? it->second : std::make_shared<const bytes>();
+    }
+
+  private:
+    std::shared_ptr<const State> head_;
+    /// Code of the accounts read so far, by hash (State asks for an account's code right after the account).
+    mutable std::map<Hash, std::shared_ptr<const bytes>> codes_;
+};
+
 }  // namespace
 
 Result<CallOutcome, std::string> call(const Blockchain& chain, const CallRequest& request,
@@ -61,7 +92,8 @@ Result<CallOutcome, std::string> call(const Blockchain& chain, const CallRequest
     // geth's NoBaseFee for calls: an unpriced call runs with a zero base fee, so it needs no funds for gas.
     if (!priced) env.base_fee = uint256{};
 
-    State state = *chain.head_state();
+    const HeadReader reader(chain.head_state());
+    State state(&reader);
     const Address from = request.from.value_or(Address{});
     const Account* acc = state.find(from);
     const uint64_t nonce = acc != nullptr ? acc->nonce : 0;

@@ -21,19 +21,33 @@ struct Trie::Node {
     std::array<uint8_t, 32> ref{};
     bytes path;                                                       // nibbles; leaf and extension
     bytes value;                                                      // leaf and branch (empty: a branch with no value)
-    std::unique_ptr<Node> child;                                      // extension
-    std::unique_ptr<std::array<std::unique_ptr<Node>, 16>> children;  // branch
+    std::shared_ptr<Node> child;                                      // extension
+    std::unique_ptr<std::array<std::shared_ptr<Node>, 16>> children;  // branch
 
     explicit Node(Kind k) : kind(k) {
-        if (k == Kind::kBranch) children = std::make_unique<std::array<std::unique_ptr<Node>, 16>>();
+        if (k == Kind::kBranch) children = std::make_unique<std::array<std::shared_ptr<Node>, 16>>();
     }
+    /// A shallow copy: the children are shared, not copied (path copying, see own()).
+    Node(const Node& o)
+        : kind(o.kind), dirty(o.dirty), ref_len(o.ref_len), ref(o.ref), path(o.path), value(o.value), child(o.child) {
+        if (o.children) children = std::make_unique<std::array<std::shared_ptr<Node>, 16>>(*o.children);
+    }
+    Node& operator=(const Node&) = delete;
 };
 
 namespace {
 
 using Node = Trie::Node;
 using Kind = Trie::Node::Kind;
-using NodePtr = std::unique_ptr<Node>;
+using NodePtr = std::shared_ptr<Node>;
+
+/// Copies of a trie share their nodes (copying is O(1)). A node reachable from more than one trie is never
+/// written: every trie's root() has hashed it before the copy (so update_refs skips it), and insert and erase
+/// first replace each shared node on their path by a private shallow copy. A node whose only owner is this
+/// trie's path has use_count 1.
+void own(NodePtr& slot) {
+    if (slot && slot.use_count() > 1) slot = std::make_shared<Node>(*slot);
+}
 
 bytes to_nibbles(bytes_view key) {
     bytes n(key.size() * 2, 0);
@@ -57,14 +71,14 @@ bytes copy_of(bytes_view v) {
 }
 
 NodePtr make_leaf(bytes_view path, bytes_view value) {
-    auto n = std::make_unique<Node>(Kind::kLeaf);
+    auto n = std::make_shared<Node>(Kind::kLeaf);
     n->path = copy_of(path);
     n->value = copy_of(value);
     return n;
 }
 
 NodePtr make_extension(bytes_view path, NodePtr child) {
-    auto n = std::make_unique<Node>(Kind::kExtension);
+    auto n = std::make_shared<Node>(Kind::kExtension);
     n->path = copy_of(path);
     n->child = std::move(child);
     return n;
@@ -77,6 +91,7 @@ bool insert_at(NodePtr& slot, bytes_view key, bytes_view value) {
         slot = make_leaf(key, value);
         return true;
     }
+    own(slot);
     Node& n = *slot;
     n.dirty = true;
     switch (n.kind) {
@@ -96,7 +111,7 @@ bool insert_at(NodePtr& slot, bytes_view key, bytes_view value) {
             }
             // Split into a branch at the first differing nibble, under an extension for the shared part.
             NodePtr old = std::move(slot);
-            auto branch = std::make_unique<Node>(Kind::kBranch);
+            auto branch = std::make_shared<Node>(Kind::kBranch);
             if (p == old->path.size()) {
                 branch->value = std::move(old->value);
             } else {
@@ -116,7 +131,7 @@ bool insert_at(NodePtr& slot, bytes_view key, bytes_view value) {
             const size_t p = common_prefix(n.path, key);
             if (p == n.path.size()) return insert_at(n.child, key.substr(p), value);
             NodePtr old = std::move(slot);
-            auto branch = std::make_unique<Node>(Kind::kBranch);
+            auto branch = std::make_shared<Node>(Kind::kBranch);
             const uint8_t idx = old->path[p];
             if (old->path.size() == p + 1) {
                 (*branch->children)[idx] = std::move(old->child);
@@ -145,6 +160,7 @@ void normalize_extension(NodePtr& slot) {
     }
     if (n.child->kind == Kind::kBranch) return;
     NodePtr c = std::move(n.child);
+    own(c);
     c->path.insert(0, n.path);
     c->dirty = true;
     slot = std::move(c);
@@ -177,6 +193,7 @@ void normalize_branch(NodePtr& slot) {
         slot = make_extension({&nibble, 1}, std::move(c));
         return;
     }
+    own(c);
     c->path.insert(c->path.begin(), nibble);
     c->dirty = true;
     slot = std::move(c);
@@ -185,12 +202,16 @@ void normalize_branch(NodePtr& slot) {
 /// Erases key. Marks the path dirty only when something was removed.
 bool erase_at(NodePtr& slot, bytes_view key) {
     if (!slot) return false;
+    if (slot->kind == Kind::kLeaf) {
+        if (bytes_view(slot->path) != key) return false;
+        slot.reset();
+        return true;
+    }
+    own(slot);
     Node& n = *slot;
     switch (n.kind) {
         case Kind::kLeaf:
-            if (bytes_view(n.path) != key) return false;
-            slot.reset();
-            return true;
+            return false;
         case Kind::kExtension:
             if (key.substr(0, n.path.size()) != bytes_view(n.path)) return false;
             if (!erase_at(n.child, key.substr(n.path.size()))) return false;
@@ -209,20 +230,6 @@ bool erase_at(NodePtr& slot, bytes_view key) {
             return true;
     }
     return false;
-}
-
-NodePtr clone(const Node* n) {
-    if (n == nullptr) return nullptr;
-    auto c = std::make_unique<Node>(n->kind);
-    c->dirty = n->dirty;
-    c->ref_len = n->ref_len;
-    c->ref = n->ref;
-    c->path = n->path;
-    c->value = n->value;
-    c->child = clone(n->child.get());
-    if (n->children)
-        for (int i = 0; i < 16; ++i) (*c->children)[i] = clone((*n->children)[i].get());
-    return c;
 }
 
 /// Appends the hex-prefix encoded path as an RLP string.
@@ -325,10 +332,15 @@ Trie::Trie() noexcept = default;
 Trie::~Trie() = default;
 Trie::Trie(Trie&&) noexcept = default;
 Trie& Trie::operator=(Trie&&) noexcept = default;
-Trie::Trie(const Trie& other) : root_(clone(other.root_.get())), size_(other.size_) {}
+Trie::Trie(const Trie& other) : size_(other.size_) {
+    // Hash the source first: the nodes the copies share are then clean and never written again.
+    (void)other.root();
+    root_ = other.root_;
+}
 Trie& Trie::operator=(const Trie& other) {
     if (this != &other) {
-        root_ = clone(other.root_.get());
+        (void)other.root();
+        root_ = other.root_;
         size_ = other.size_;
     }
     return *this;

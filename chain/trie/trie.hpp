@@ -36,7 +36,8 @@ bytes hex_prefix_encode(bytes_view nibbles, bool leaf);
 /// Keys are used as given (for the secure variant see SecureTrie). An empty value means "absent": inserting
 /// it erases the key, as in Ethereum's trie update.
 /// Not thread-safe: even root() and get() read the node caches, so one object is used by one thread at a
-/// time. Copying deep-copies the nodes (with their cached hashes); moving is cheap.
+/// time. Copying is O(1): the copies share their (hashed, hence immutable) nodes and each insert or erase
+/// copies only the nodes on its path (path copying), so distinct copies may be used by distinct threads.
 class Trie {
   public:
     Trie() noexcept;
@@ -66,7 +67,7 @@ class Trie {
     struct Node;
 
   private:
-    std::unique_ptr<Node> root_;
+    std::shared_ptr<Node> root_;
     size_t size_ = 0;
 };
 

@@ -258,6 +258,55 @@ TEST(TrieTest, MatchesReferenceUnderRandomUpdates) {
     }
 }
 
+TEST(TrieTest, CopiesShareNodesButChangeIndependently) {
+    // Copies share their nodes; each copy's inserts and erases must leave every other copy as it was.
+    std::mt19937_64 rng(7);
+    Trie base;
+    std::map<bytes, bytes> base_model;
+    auto random_key = [&rng] {
+        bytes key(1 + rng() % 4, 0);
+        for (auto& b : key) b = static_cast<uint8_t>(rng() % 6);
+        return key;
+    };
+    for (int i = 0; i < 300; ++i) {
+        const bytes key = random_key();
+        const bytes value(rng() % 40 + 1, static_cast<uint8_t>(rng()));
+        base.insert(key, value);
+        base_model[key] = value;
+    }
+    std::vector<Trie> copies;
+    std::vector<std::map<bytes, bytes>> models;
+    for (int generation = 0; generation < 8; ++generation) {
+        // Copy the latest trie (or the base), change the copy, and check every trie against its model.
+        Trie next = copies.empty() ? base : copies.back();
+        std::map<bytes, bytes> model = models.empty() ? base_model : models.back();
+        for (int step = 0; step < 60; ++step) {
+            const bytes key = random_key();
+            if (rng() % 3 == 0) {
+                EXPECT_EQ(next.erase(key), model.erase(key) == 1);
+            } else {
+                const bytes value(rng() % 40 + 1, static_cast<uint8_t>(rng()));
+                next.insert(key, value);
+                model[key] = value;
+            }
+        }
+        copies.push_back(std::move(next));
+        models.push_back(std::move(model));
+        ASSERT_EQ(base.root(), reference_root(base_model));
+        ASSERT_EQ(base.size(), base_model.size());
+        for (size_t i = 0; i < copies.size(); ++i) {
+            ASSERT_EQ(copies[i].root(), reference_root(models[i])) << "generation " << i;
+            ASSERT_EQ(copies[i].size(), models[i].size());
+            for (const auto& [k, v] : models[i]) ASSERT_EQ(bytes(copies[i].get(k).value()), v);
+        }
+    }
+    // Emptying a copy leaves the original intact.
+    Trie emptied = base;
+    for (const auto& kv : base_model) EXPECT_TRUE(emptied.erase(kv.first));
+    EXPECT_EQ(emptied.root(), kEmptyTrieRoot);
+    EXPECT_EQ(base.root(), reference_root(base_model));
+}
+
 TEST(TrieTest, SecureTrieHashesKeys) {
     SecureTrie s;
     Trie plain;
