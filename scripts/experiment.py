@@ -570,9 +570,17 @@ def main(argv):
     ap.add_argument("--swarm", help="the swarm binary (default build/chain/launcher/swarm)")
     ap.add_argument("--mode", default="lockstep", choices=["lockstep", "realtime"])
     ap.add_argument("--analyse-only", action="store_true", help="do not run; analyse the runs already in --out")
+    ap.add_argument("--variants", help="comma-separated variant names to run and analyse (default: all)")
     args = ap.parse_args(argv)
     try:
         exp = load_experiment(args.experiment)
+        if args.variants:
+            wanted = [v for v in args.variants.split(",") if v]
+            names = [v["name"] for v in exp["variants"]]
+            unknown = [w for w in wanted if w not in names]
+            if unknown:
+                raise ExperimentError(f"--variants: unknown variant {unknown[0]} (this experiment has: {', '.join(names)})")
+            exp["variants"] = [v for v in exp["variants"] if v["name"] in wanted]
         reps = args.reps if args.reps else exp["reps"]
         if reps < 1:
             raise ExperimentError("--reps must be at least 1")

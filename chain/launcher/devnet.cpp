@@ -89,7 +89,7 @@ int run_devnet(const DevnetOptions& o) {
         l.genesis_path = genesis_path;
         l.key_path = key_file_path(*dir, i);
         l.log_path = (fs::path(*dir) / ("node-" + std::to_string(i) + ".log")).string();
-        for (const auto& n : nodes) l.peers.push_back(n.p2p_address());
+        for (size_t t : dial_targets(nodes.size())) l.peers.push_back(nodes[t].p2p_address());
         l.extra_args = {"--log-level", o.log_level};
         auto node = start_node(l);
         if (!node) {

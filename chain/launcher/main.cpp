@@ -39,6 +39,7 @@ struct ExperimentArgs {
     std::string out;
     std::string mode = "lockstep";
     bool analyse_only = false;
+    std::string variants;
 };
 
 /// `swarm experiment` is scripts/experiment.py (repetitions, aggregation, plots, the report) run by the system
@@ -57,6 +58,7 @@ int do_experiment(const ExperimentArgs& a) {
     if (!a.out.empty()) args.insert(args.end(), {"--out", a.out});
     if (!self.empty()) args.insert(args.end(), {"--swarm", self});
     if (a.analyse_only) args.emplace_back("--analyse-only");
+    if (!a.variants.empty()) args.insert(args.end(), {"--variants", a.variants});
     std::vector<char*> argv;
     for (auto& s : args) argv.push_back(s.data());
     argv.push_back(nullptr);
@@ -124,6 +126,7 @@ int main(int argc, char** argv) {
     exp_cmd->add_option("--mode", exp.mode, "clock mode of every run (default lockstep)")
         ->check(CLI::IsMember({"lockstep", "realtime"}));
     exp_cmd->add_flag("--analyse-only", exp.analyse_only, "analyse the runs already in --out, run nothing");
+    exp_cmd->add_option("--variants", exp.variants, "comma-separated variants to run and analyse (default: all)");
 
     CLI11_PARSE(app, argc, argv);
     if (exp_cmd->parsed()) return do_experiment(exp);

@@ -1,5 +1,7 @@
 #include "chain/launcher/nodes.hpp"
 
+#include <algorithm>
+
 #include <unistd.h>
 
 #include <charconv>
@@ -55,6 +57,13 @@ std::string death_notice(Process& process, const ExitStatus& status, size_t tail
         for (const auto& l : lines) s += "\n    " + l;
     }
     return s;
+}
+
+std::vector<size_t> dial_targets(size_t index) {
+    std::vector<size_t> out;
+    for (size_t step = 1; step <= index; step *= 2) out.push_back(index - step);
+    std::reverse(out.begin(), out.end());
+    return out;
 }
 
 Result<RunningNode> start_node(const NodeLaunch& l) {

@@ -49,6 +49,12 @@ struct RunningNode {
 /// the end of the line, as "<prefix><dotted IPv4>:<port>".
 uint16_t port_line(const std::string& line, std::string_view prefix);
 
+/// The earlier nodes node `index` dials when a cluster is started one node at a time: index - 1, index - 2,
+/// index - 4, ... (powers of two). Every node then has at most about 2 log2(N) peers, well inside a node's peer
+/// limit (16) up to N = 128, and any two nodes are O(log N) hops apart. (Dialing every earlier node fills the
+/// first nodes' peer slots, and the last nodes of a large swarm end up without a peer.) Ascending order.
+std::vector<size_t> dial_targets(size_t index);
+
 /// Starts the node and waits for its port lines. Fails naming the node and its log (with its last lines) when
 /// the process exits first, the lines do not come within the timeout (the node is then stopped), or a stop was
 /// requested meanwhile.

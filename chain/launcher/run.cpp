@@ -235,8 +235,14 @@ class Runner {
             l.genesis_path = path("genesis.json");
             l.key_path = key_file_path(dir_, i);
             l.log_path = path("node-" + std::to_string(i) + ".log");
-            for (const auto& n : nodes_) l.peers.push_back(n.p2p_address());
-            if (lockstep_) l.extra_args = {"--clock", "external", "--sim", sim_address_};
+            for (size_t t : dial_targets(nodes_.size())) l.peers.push_back(nodes_[t].p2p_address());
+            // A present in-turn signer's block must reach every node before the first out-of-turn signer takes
+            // over (after slot_timeout / (N + 1), chain/node): at least a second per step, however many nodes
+            // share the machine's cores.
+            const uint64_t slot_timeout_ms = std::max<uint64_t>(10'000, 1'000 * (uint64_t{robots_} + 1));
+            if (lockstep_)
+                l.extra_args = {"--clock", "external", "--sim", sim_address_, "--slot-timeout-ms",
+                                std::to_string(slot_timeout_ms)};
             auto node = start_node(l);
             if (!node) return fail_with(node.error().message);
             nodes_.push_back(std::move(*node));
@@ -529,7 +535,7 @@ class Runner {
         if (o_.quiet) return;
         std::ostringstream line;
         line << std::fixed << std::setprecision(1) << "t " << sim_s << " s  blocks " << (block ? std::to_string(*block) : "-")
-             << "  confirmed " << sim_confirmed_ << "  tokens max " << (richest ? tokens(*richest) : "-") << " min "
+             << "  confirmed " << confirmations_.size() << "  tokens max " << (richest ? tokens(*richest) : "-") << " min "
              << (poorest ? tokens(*poorest) : "-") << "  x" << std::setprecision(2) << rtf << " real time";
         if (::isatty(2))
             std::cerr << "\r" << line.str() << "\033[K" << std::flush;

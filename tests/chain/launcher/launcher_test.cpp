@@ -2,6 +2,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -279,6 +280,42 @@ TEST(NodesTest, AbiFilesAreSolcShaped) {
     const json c = contracts_json(*paths);
     EXPECT_EQ(c["token"]["address"], "0x0000000000000000000000000000000000005001");
     fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace swarm::chain::launcher
+
+namespace swarm::chain::launcher {
+namespace {
+
+TEST(DialTargetsTest, PowersOfTwoBackKeepAHundredNodesConnectedUnderThePeerLimit) {
+    EXPECT_TRUE(dial_targets(0).empty());
+    EXPECT_EQ(dial_targets(1), (std::vector<size_t>{0}));
+    EXPECT_EQ(dial_targets(5), (std::vector<size_t>{1, 3, 4}));
+    for (size_t n : {15u, 100u, 128u}) {
+        std::vector<std::vector<size_t>> adj(n);
+        for (size_t i = 0; i < n; ++i)
+            for (size_t t : dial_targets(i)) {
+                adj[i].push_back(t);
+                adj[t].push_back(i);
+            }
+        size_t widest = 0;
+        for (const auto& a : adj) widest = std::max(widest, a.size());
+        EXPECT_LE(widest, 16u) << n << " nodes";  // swarm-node's peer limit
+        std::vector<bool> seen(n, false);
+        std::vector<size_t> stack{0};
+        seen[0] = true;
+        while (!stack.empty()) {
+            const size_t v = stack.back();
+            stack.pop_back();
+            for (size_t w : adj[v])
+                if (!seen[w]) {
+                    seen[w] = true;
+                    stack.push_back(w);
+                }
+        }
+        EXPECT_EQ(std::count(seen.begin(), seen.end(), true), static_cast<long>(n)) << n << " nodes";
+    }
 }
 
 }  // namespace
