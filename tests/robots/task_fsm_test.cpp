@@ -235,19 +235,24 @@ TEST(TaskFsmTest, ArrivingAtAProposalNextToAMappedLandmarkDoesNotVote) {
     EXPECT_EQ(out.motion.goal.x_m, 1.8);
 }
 
-TEST(TaskFsmTest, AnOwnReportIsForgottenOnceItsLandmarkIsConfirmed) {
-    FsmConfig c = test_config();
-    c.own_report_memory_ticks = 3000;
-    TaskFsm fsm = make_fsm(Task::kLandmark, c);
-    Scene scene;
+/// Localizes the landmark at (1.05, 1.0) once: the report, its inclusion, back to Scout, and into the task again.
+void report_landmark_once(TaskFsm& fsm, Scene& scene) {
     leave_scout(fsm, scene);
     scene.landmarks = {visible_landmark(3, {1.05, 1.0})};
-    FsmOutput out = fsm.step(scene.input());
+    const FsmOutput out = fsm.step(scene.input());
     ASSERT_TRUE(out.report);
     scene.outcomes = {{out.report->request_id, ReportStatus::kIncluded, 100}};
     EXPECT_EQ(fsm.step(scene.input()).state, FsmState::kScout);
     scene.outcomes.clear();
     leave_scout(fsm, scene);
+}
+
+TEST(TaskFsmTest, AnOwnReportIsForgottenOnceItsLandmarkIsConfirmed) {
+    FsmConfig c = test_config();
+    c.own_report_memory_ticks = 3000;
+    TaskFsm fsm = make_fsm(Task::kLandmark, c);
+    Scene scene;
+    ASSERT_NO_FATAL_FAILURE(report_landmark_once(fsm, scene));
     EXPECT_FALSE(fsm.step(scene.input()).report);  // remembered: not reported again
     // Confirmed (in the consensus set for a while), then removed from it: localized again.
     scene.consensus = {{1.051, 1.0}};
@@ -259,14 +264,7 @@ TEST(TaskFsmTest, AnOwnReportIsForgottenOnceItsLandmarkIsConfirmed) {
 TEST(TaskFsmTest, WithoutOwnReportMemoryALandmarkIsReportedAgainAfterItsReport) {
     TaskFsm fsm = make_fsm(Task::kLandmark);  // the default: own_report_memory_ticks = 0
     Scene scene;
-    leave_scout(fsm, scene);
-    scene.landmarks = {visible_landmark(3, {1.05, 1.0})};
-    FsmOutput out = fsm.step(scene.input());
-    ASSERT_TRUE(out.report);
-    scene.outcomes = {{out.report->request_id, ReportStatus::kIncluded, 100}};
-    EXPECT_EQ(fsm.step(scene.input()).state, FsmState::kScout);
-    scene.outcomes.clear();
-    leave_scout(fsm, scene);
+    ASSERT_NO_FATAL_FAILURE(report_landmark_once(fsm, scene));
     EXPECT_TRUE(fsm.step(scene.input()).report);
 }
 
