@@ -202,15 +202,25 @@ void TaskFsm::localize(const FsmInput& in, FsmOutput& out) {
 
     // 1. A landmark the robot itself can see (or was driving to and still has in its map).
     const LandmarkView* target = nullptr;
+    // Every proposal slot taken: a landmark away from the open proposals cannot be reported (it would open
+    // another); verify the open ones instead.
+    const bool slots_full = config_.max_open_proposals > 0 && in.proposals.size() >= config_.max_open_proposals;
+    auto reportable = [&](const LandmarkView& l) {
+        if (landmark_known(l.position, in.consensus)) return false;
+        if (!slots_full) return true;
+        const double j2 = config_.proposal_join_radius_m * config_.proposal_join_radius_m;
+        return std::any_of(in.proposals.begin(), in.proposals.end(),
+                           [&](const ProposalView& p) { return distance_sq(p.centre, l.position) <= j2; });
+    };
     if (target_landmark_) {
         for (const LandmarkView& l : in.landmarks) {
-            if (l.id == *target_landmark_ && !landmark_known(l.position, in.consensus)) target = &l;
+            if (l.id == *target_landmark_ && reportable(l)) target = &l;
         }
     }
     if (target == nullptr) {
         double best = std::numeric_limits<double>::infinity();
         for (const LandmarkView& l : in.landmarks) {
-            if (!l.visible || landmark_known(l.position, in.consensus)) continue;
+            if (!l.visible || !reportable(l)) continue;
             const double d2 = distance_sq(here, l.position);
             if (d2 < best) {
                 best = d2;
@@ -239,9 +249,10 @@ void TaskFsm::localize(const FsmInput& in, FsmOutput& out) {
     target_landmark_.reset();
 
     // 2. The nearest open landmark proposal not yet visited (paper V-A: "navigates to proposed landmarks").
-    std::erase_if(visited_proposals_, [&in](uint64_t id) {
+    std::erase_if(visited_proposals_, [&](const auto& visit) {
+        if (config_.proposal_revisit_ticks > 0 && tick_ - visit.second >= config_.proposal_revisit_ticks) return true;
         for (const ProposalView& p : in.proposals) {
-            if (p.id == id) return false;
+            if (p.id == visit.first) return false;
         }
         return true;
     });
@@ -268,7 +279,7 @@ void TaskFsm::localize(const FsmInput& in, FsmOutput& out) {
     if (proposal != nullptr) {
         if (distance(here, proposal->centre) <= config_.proposal_arrival_radius_m) {
             // Arrived and saw nothing to localize: the proposal is not ours to confirm.
-            visited_proposals_.insert(proposal->id);
+            visited_proposals_[proposal->id] = tick_;
             target_proposal_.reset();
             const Point2 centre = proposal->centre;
             const double v2 = config_.proposal_vote_radius_m * config_.proposal_vote_radius_m;

@@ -76,7 +76,7 @@ struct FsmConfig {
     /// Resubmissions of a dropped report before giving up.
     uint32_t max_resubmits = 2;
     /// Reaching an open landmark proposal's centre (by estimate) within this radius without localizing a
-    /// landmark marks the proposal visited; it is not navigated to again.
+    /// landmark marks the proposal visited; it is not navigated to again for proposal_revisit_ticks.
     double proposal_arrival_radius_m = 0.05;
     /// Verification (paper §III: "robots submit reports that contain information on whether existing proposals
     /// should be part of the consensus set"): a robot that reaches a proposal and has no landmark of its map
@@ -85,6 +85,16 @@ struct FsmConfig {
     /// of them block every new proposal.
     bool vote_on_proposals = true;
     double proposal_vote_radius_m = 0.15;
+    /// A visited proposal still open proposal_revisit_ticks later may be navigated to, and voted on, again: one
+    /// vote per robot need not reach the 2/3 q_r T of deposits that settle a wrong proposal, whose deposits
+    /// grow with every confirmation's inflation. 0: never again.
+    uint32_t proposal_revisit_ticks = 600;
+    /// floor(1/q_r) of the task tree (q_r = 1/4): with this many proposals open, a landmark report that would
+    /// open another is rejected ("TaskTree: too many open proposals"). A robot that sees them all open does not
+    /// localize a landmark farther than proposal_join_radius_m from every open proposal; it verifies the open
+    /// ones instead, the only way to free a slot. 0: no limit.
+    uint32_t max_open_proposals = 4;
+    double proposal_join_radius_m = 0.05;
     /// Landmarks within this distance of a consensus-set entry are known: not reported again.
     double consensus_exclusion_radius_m = 0.1;
     /// Landmarks within this distance of one of the robot's own landmark reports of the last
@@ -178,6 +188,8 @@ class TaskFsm {
     [[nodiscard]] const TaskBandit& bandit() const noexcept { return bandit_; }
     [[nodiscard]] TaskBandit& bandit() noexcept { return bandit_; }
     [[nodiscard]] const FsmConfig& config() const noexcept { return config_; }
+    /// Steps taken so far.
+    [[nodiscard]] uint64_t tick() const noexcept { return tick_; }
     /// Ticks spent in the current state before this tick.
     [[nodiscard]] uint64_t ticks_in_state() const noexcept { return ticks_in_state_; }
     /// The chosen task of included report `report_id` (the arm its rewards go to), or nullopt if the id is
@@ -221,7 +233,7 @@ class TaskFsm {
     bool transitioned_ = false;                    ///< enter() was called during this step
     std::optional<uint32_t> target_landmark_;
     std::optional<uint64_t> target_proposal_;
-    std::set<uint64_t> visited_proposals_;
+    std::map<uint64_t, uint64_t> visited_proposals_;  ///< proposal id -> tick of the last visit
     std::vector<OwnReport> own_landmark_reports_;
 };
 

@@ -68,6 +68,7 @@ Result<RobotSetup> setup_from_scenario(std::string_view scenario_json, RobotKind
         if (overrides.sensor_id_association) c.ekf.association = AssociationMode::kSensorId;
         c.fsm.scrutable_range_m = ranges.scrutable_range_m;
         c.fsm.bandit.epsilon = number(controller, "epsilon", "controller.");
+        c.fsm.bandit.initial_q = number(controller, "initial_q", "controller.");
         // W-MSR baseline (paper V-C): no chain, no rewards, both tasks with equal probability.
         if (!out.chain_enabled) c.fsm.bandit.policy = TaskPolicy::kEqualProbability;
         if (overrides.max_resubmits) c.fsm.max_resubmits = *overrides.max_resubmits;

@@ -324,6 +324,7 @@ void read_scenario(const Json& root, Scenario& s) {
         r.number("cluster_radius_m", s.chain.cluster_radius_m);
         r.number("link_tolerance_m", s.chain.link_tolerance_m);
         r.number("distance_scale_m", s.chain.distance_scale_m);
+        r.number("free_length_scale_m", s.chain.free_length_scale_m);
         if (r.has("consensus_removal_blocks")) {
             uint64_t removal = 0;
             r.integer("consensus_removal_blocks", removal);
@@ -335,6 +336,7 @@ void read_scenario(const Json& root, Scenario& s) {
         ObjectReader r(*v, "controller");
         r.string("navigation", s.controller.navigation);
         r.number("epsilon", s.controller.epsilon);
+        r.number("initial_q", s.controller.initial_q);
         r.number("speed_min_mps", s.controller.speed_min_mps);
         r.number("speed_max_mps", s.controller.speed_max_mps);
         r.number("communication_range_m", s.controller.communication_range_m);
@@ -471,6 +473,8 @@ void validate_all(const Scenario& s) {
     require(s.chain.link_tolerance_m <= 1.0, "chain.link_tolerance_m", "must be at most 1 m");
     require(s.chain.distance_scale_m >= 1e-6 && s.chain.distance_scale_m <= 1000.0, "chain.distance_scale_m",
             "must be in [0.000001, 1000] m");
+    require(s.chain.free_length_scale_m >= 0.001 && s.chain.free_length_scale_m <= 100.0, "chain.free_length_scale_m",
+            "must be in [0.001, 100] m");
     require(!s.chain.consensus_removal_blocks || *s.chain.consensus_removal_blocks <= 1'000'000'000,
             "chain.consensus_removal_blocks", "must be at most 1000000000");
 
@@ -479,6 +483,8 @@ void validate_all(const Scenario& s) {
             "must be \"grf\" or \"random\", got \"" + c.navigation + "\"");
     require(c.epsilon >= 0.0 && c.epsilon <= 1.0, "controller.epsilon",
             "must be in [0, 1] (got " + fmt(c.epsilon) + ")");
+    require(c.initial_q >= -1e6 && c.initial_q <= 1e6, "controller.initial_q",
+            "must be in [-1e6, 1e6] tokens (got " + fmt(c.initial_q) + ")");
     non_negative(c.speed_min_mps, "controller.speed_min_mps");
     require(c.speed_min_mps <= c.speed_max_mps, "controller.speed_min_mps", "must be <= controller.speed_max_mps");
     require(c.speed_max_mps <= rb.body.max_linear_mps, "controller.speed_max_mps",
@@ -647,10 +653,12 @@ std::string to_json(const Scenario& s) {
                       {"contract", s.chain.contract},
                       {"cluster_radius_m", s.chain.cluster_radius_m},
                       {"link_tolerance_m", s.chain.link_tolerance_m},
-                      {"distance_scale_m", s.chain.distance_scale_m}};
+                      {"distance_scale_m", s.chain.distance_scale_m},
+                      {"free_length_scale_m", s.chain.free_length_scale_m}};
         if (s.chain.consensus_removal_blocks) j["chain"]["consensus_removal_blocks"] = *s.chain.consensus_removal_blocks;
         j["controller"] = {{"navigation", s.controller.navigation},
                            {"epsilon", s.controller.epsilon},
+                           {"initial_q", s.controller.initial_q},
                            {"speed_min_mps", s.controller.speed_min_mps},
                            {"speed_max_mps", s.controller.speed_max_mps},
                            {"communication_range_m", s.controller.communication_range_m},

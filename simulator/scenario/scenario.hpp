@@ -102,6 +102,8 @@ struct Scenario {
         double link_tolerance_m = 0.025;
         /// Eq. 4's distance scale: d = min(|report - centre| / distance_scale_m, 1); see scenarios/README.md.
         double distance_scale_m = 0.005;
+        /// The free-space node's GRF length scale (eq. 8, sigma = sqrt(l)); see scenarios/README.md.
+        double free_length_scale_m = 0.05;
         /// Blocks a confirmed landmark stays in the consensus set; 0: for good. Unset: 1 when landmarks
         /// relocate on confirmation, else 0.
         std::optional<uint64_t> consensus_removal_blocks;
@@ -110,6 +112,8 @@ struct Scenario {
     struct Controller {
         std::string navigation = "grf";
         double epsilon = 0.3;
+        /// Q(a) of an arm before its first settled report (eq. (10) replaces it with the first reward).
+        double initial_q = 0.0;
         double speed_min_mps = 0.07;
         double speed_max_mps = 0.18;
         double communication_range_m = 0.3;

@@ -159,6 +159,23 @@ TEST(RewardModelTest, SettledReportsNetRewardsAreTheArmsMean) {
     EXPECT_EQ(b.reward_count(Task::kFreeSpace), 0u);
 }
 
+TEST(RewardModelTest, AnArmKeepsItsInitialValueUntilItsFirstSettledReport) {
+    BanditConfig optimistic;
+    optimistic.initial_q = 20.0;
+    TaskBandit b(optimistic);
+    // A settled free-space report and a pending landmark report: only free space leaves the initial value.
+    rebuild_bandit(b, {reward(1, 5, Task::kFreeSpace, 2), reward(2, -25, Task::kLandmark, 1)});
+    EXPECT_DOUBLE_EQ(b.q(Task::kFreeSpace), 5.0);
+    EXPECT_DOUBLE_EQ(b.q(Task::kLandmark), 20.0);
+    EXPECT_EQ(b.reward_count(Task::kLandmark), 0u);
+    // Epsilon 0: the untried arm's optimistic value wins every greedy choice.
+    Rng rng(3);
+    optimistic.epsilon = 0.0;
+    TaskBandit greedy(optimistic);
+    rebuild_bandit(greedy, {reward(1, 5, Task::kFreeSpace, 2)});
+    for (int i = 0; i < 100; ++i) EXPECT_EQ(greedy.choose(rng), Task::kLandmark);
+}
+
 TEST(RewardModelTest, RewardsWithoutAnArmAreIgnored) {
     TaskBandit b;
     CanonicalReward r = reward(1, 100, Task::kLandmark, 3);

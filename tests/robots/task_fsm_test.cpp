@@ -216,6 +216,60 @@ TEST(TaskFsmTest, ArrivingAtAProposalWithoutALandmarkVotesItDownOnce) {
     EXPECT_EQ(out.motion.goal.x_m, 1.8);  // 3 is not revisited
 }
 
+TEST(TaskFsmTest, AProposalStillOpenAfterTheRevisitIntervalIsVotedOnAgain) {
+    FsmConfig config = test_config();
+    config.proposal_revisit_ticks = 30;
+    config.task_timeout_ticks = 1000;
+    TaskFsm fsm = make_fsm(Task::kLandmark, config);
+    Scene scene;
+    leave_scout(fsm, scene);
+    scene.proposals = {{3, {0.5, 1.0}, true}};
+    scene.pose = {0.52, 1.0, 0.0};
+    FsmOutput out = fsm.step(scene.input());
+    ASSERT_TRUE(out.report);
+    const uint64_t voted_at = fsm.tick();
+    scene.outcomes = {{out.report->request_id, ReportStatus::kIncluded, 7}};
+    fsm.step(scene.input());
+    scene.outcomes.clear();
+    leave_scout(fsm, scene);
+    // Within the interval the proposal is not a target: the robot searches the GRF.
+    while (fsm.tick() < voted_at + 29) {
+        out = fsm.step(scene.input());
+        EXPECT_FALSE(out.report);
+        EXPECT_EQ(out.motion.mode, MotionMode::kGrfAscent);
+    }
+    // Then it votes again.
+    bool voted = false;
+    for (int i = 0; i < 3 && !voted; ++i) voted = fsm.step(scene.input()).report.has_value();
+    EXPECT_TRUE(voted);
+}
+
+TEST(TaskFsmTest, WithEveryProposalSlotTakenALandmarkAwayFromThemIsNotReported) {
+    FsmConfig config = test_config();
+    config.max_open_proposals = 2;
+    TaskFsm fsm = make_fsm(Task::kLandmark, config);
+    Scene scene;
+    leave_scout(fsm, scene);
+    scene.landmarks = {visible_landmark(3, {1.05, 1.0})};
+    scene.proposals = {{2, {1.8, 1.0}, true}, {3, {0.5, 1.0}, true}};
+    // Two open proposals, neither at the landmark: a report would open a third and be rejected.
+    FsmOutput out = fsm.step(scene.input());
+    EXPECT_FALSE(out.report);
+    EXPECT_EQ(out.motion.mode, MotionMode::kGoTo);
+    EXPECT_EQ(out.motion.goal.x_m, 0.5);
+    // A proposal at the landmark: the report joins it and is sent.
+    scene.proposals = {{2, {1.8, 1.0}, true}, {4, {1.06, 1.0}, true}};
+    out = fsm.step(scene.input());
+    ASSERT_TRUE(out.report);
+    EXPECT_EQ(out.report->task, Task::kLandmark);
+    // A free slot: reported as well.
+    TaskFsm other = make_fsm(Task::kLandmark, config);
+    Scene one = scene;
+    one.proposals = {{2, {1.8, 1.0}, true}};
+    leave_scout(other, one);
+    EXPECT_TRUE(other.step(one.input()).report.has_value());
+}
+
 TEST(TaskFsmTest, ArrivingAtAProposalNextToAMappedLandmarkDoesNotVote) {
     TaskFsm fsm = make_fsm(Task::kLandmark);
     Scene scene;

@@ -96,7 +96,7 @@ TEST(GenesisWriterTest, ScenarioGivesRobotsPeriodAndMode) {
     const std::string path = write_scenario(
         dir, R"({"seed":5,"time":{"block_period_ms":3000},"robots":{"low_drift":2,"high_drift":1,"malicious":1},
                  "chain":{"contract":"M","link_tolerance_m":0.05,"distance_scale_m":0.02,
-                          "consensus_removal_blocks":3}})");
+                          "free_length_scale_m":0.1,"consensus_removal_blocks":3}})");
     GenesisOptions o;
     o.scenario_path = path;
     auto plan = make_genesis(o);
@@ -110,6 +110,7 @@ TEST(GenesisWriterTest, ScenarioGivesRobotsPeriodAndMode) {
         EXPECT_EQ(plan->genesis["native"][1]["params"]["root_tolerance_um"], 50000);
         EXPECT_EQ(plan->genesis["native"][1]["params"]["landmark_tolerance_um"], 50000);
         EXPECT_EQ(plan->genesis["native"][1]["params"]["distance_scale_um"], 20000);
+        EXPECT_EQ(plan->genesis["native"][1]["params"]["free_length_scale_um"], 100000);
         EXPECT_EQ(plan->genesis["native"][1]["params"]["removal_delay_blocks"], 3);
     }
     o.mode = "H";  // the flag wins over the scenario
