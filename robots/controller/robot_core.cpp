@@ -61,6 +61,22 @@ void RobotCore::add_known_landmarks(std::span<const ProposalView> proposals) {
     }
 }
 
+void RobotCore::forget_unseen() {
+    if (config_.landmark_memory_ticks == 0) return;
+    ekf_.landmarks(landmarks_);
+    std::map<uint32_t, uint64_t> seen;
+    for (const LandmarkEstimate& l : landmarks_) {
+        const auto it = last_seen_.find(l.id);
+        const uint64_t last = l.seen_last_update || it == last_seen_.end() ? tick_ : it->second;
+        if (!l.fixed && tick_ - last >= config_.landmark_memory_ticks) {
+            (void)ekf_.remove_landmark(l.id);
+            continue;
+        }
+        seen.emplace(l.id, last);
+    }
+    last_seen_ = std::move(seen);
+}
+
 TickResult RobotCore::tick(const SensorInput& sensors, const ChainInput& chain, const std::optional<Pose2>& truth) {
     TickResult out;
 
@@ -77,6 +93,7 @@ TickResult RobotCore::tick(const SensorInput& sensors, const ChainInput& chain, 
         }
     }
     freeze_confirmed(chain.consensus);
+    if (sensors.landmark_sensor_ran) forget_unseen();
 
     // 2. The navigation GRF grows with every free-space report and confirmed landmark on chain.
     for (const Point2& p : chain.new_grf_points) grf_.add_point(p);

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <set>
 #include <span>
@@ -38,6 +39,10 @@ struct RobotCoreConfig {
     /// reports are never made within fsm.free_space_clearance_m of a landmark, so without these points the
     /// variance peaks exactly at the landmarks and the gradient ascent leads every explorer into them.
     bool grf_known_landmarks = true;
+    /// Bounded map memory: a landmark of the EKF map (not frozen) that no landmark update has matched for
+    /// landmark_memory_ticks ticks is removed, so the robot's next visit estimates it afresh from that visit's
+    /// readings. 0: every landmark is kept for the whole run (scenarios/README.md, controller.landmark_memory_ticks).
+    uint32_t landmark_memory_ticks = 0;
 };
 
 /// The sensor part of one tick.
@@ -89,6 +94,7 @@ class RobotCore {
   private:
     void freeze_confirmed(std::span<const Point2> consensus);
     void add_known_landmarks(std::span<const ProposalView> proposals);
+    void forget_unseen();
 
     RobotCoreConfig config_;
     EkfSlam ekf_;
@@ -100,6 +106,7 @@ class RobotCore {
     std::vector<LandmarkView> views_;          ///< scratch, reused every tick
     std::set<uint64_t> grf_proposals_;         ///< proposal ids already in the GRF
     std::set<uint32_t> grf_landmarks_;         ///< EKF landmark ids already in the GRF
+    std::map<uint32_t, uint64_t> last_seen_;   ///< EKF landmark id -> tick of its last match (map memory)
 };
 
 }  // namespace swarm::robots

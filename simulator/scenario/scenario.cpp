@@ -337,6 +337,7 @@ void read_scenario(const Json& root, Scenario& s) {
         r.string("navigation", s.controller.navigation);
         r.number("epsilon", s.controller.epsilon);
         r.number("initial_q", s.controller.initial_q);
+        r.integer("landmark_memory_ticks", s.controller.landmark_memory_ticks);
         r.number("speed_min_mps", s.controller.speed_min_mps);
         r.number("speed_max_mps", s.controller.speed_max_mps);
         r.number("communication_range_m", s.controller.communication_range_m);
@@ -485,6 +486,7 @@ void validate_all(const Scenario& s) {
             "must be in [0, 1] (got " + fmt(c.epsilon) + ")");
     require(c.initial_q >= -1e6 && c.initial_q <= 1e6, "controller.initial_q",
             "must be in [-1e6, 1e6] tokens (got " + fmt(c.initial_q) + ")");
+    require(c.landmark_memory_ticks <= 4'000'000'000, "controller.landmark_memory_ticks", "must be at most 4000000000");
     non_negative(c.speed_min_mps, "controller.speed_min_mps");
     require(c.speed_min_mps <= c.speed_max_mps, "controller.speed_min_mps", "must be <= controller.speed_max_mps");
     require(c.speed_max_mps <= rb.body.max_linear_mps, "controller.speed_max_mps",
@@ -659,6 +661,7 @@ std::string to_json(const Scenario& s) {
         j["controller"] = {{"navigation", s.controller.navigation},
                            {"epsilon", s.controller.epsilon},
                            {"initial_q", s.controller.initial_q},
+                           {"landmark_memory_ticks", s.controller.landmark_memory_ticks},
                            {"speed_min_mps", s.controller.speed_min_mps},
                            {"speed_max_mps", s.controller.speed_max_mps},
                            {"communication_range_m", s.controller.communication_range_m},

@@ -114,6 +114,8 @@ struct Scenario {
         double epsilon = 0.3;
         /// Q(a) of an arm before its first settled report (eq. (10) replaces it with the first reward).
         double initial_q = 0.0;
+        /// Ticks a robot keeps an EKF landmark it no longer observes (0: for the whole run).
+        uint64_t landmark_memory_ticks = 0;
         double speed_min_mps = 0.07;
         double speed_max_mps = 0.18;
         double communication_range_m = 0.3;

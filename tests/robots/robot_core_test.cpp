@@ -181,6 +181,37 @@ TEST(RobotCoreTest, KnownLandmarksEnterTheGrfOnce) {
     EXPECT_EQ(plain.grf().size(), 0u);
 }
 
+TEST(RobotCoreTest, ALandmarkUnseenForTheMapMemoryIsForgottenAndEstimatedAfresh) {
+    const MiniWorldConfig w = small_arena(RobotKind::kLowDrift);
+    RobotCoreConfig cfg = testing::core_config_for(w, RobotKind::kLowDrift);
+    cfg.ekf.miss_limit = 0;  // only the memory rule removes landmarks here
+    cfg.landmark_memory_ticks = 5;
+    RobotCore core(cfg, 3, {0.45, 0.6, 0.0}, Eigen::Matrix3d(Eigen::Vector3d(1e-6, 1e-6, 1e-6).asDiagonal()));
+    const LandmarkObservation obs[] = {{0.05, 0.0}};
+    SensorInput seen;
+    seen.odometry = {0.0, 0.0, 0.1};
+    seen.landmarks = obs;
+    SensorInput blind = seen;
+    blind.landmarks = {};
+    for (int i = 0; i < 3; ++i) core.tick(seen, {});
+    ASSERT_EQ(core.slam().landmark_count(), 1u);
+    const uint32_t first_id = core.slam().landmarks()[0].id;
+    for (int i = 0; i < 4; ++i) core.tick(blind, {});
+    EXPECT_EQ(core.slam().landmark_count(), 1u);  // 4 ticks unseen: kept
+    core.tick(blind, {});
+    EXPECT_EQ(core.slam().landmark_count(), 0u);  // 5: forgotten
+    core.tick(seen, {});
+    ASSERT_EQ(core.slam().landmark_count(), 1u);
+    EXPECT_NE(core.slam().landmarks()[0].id, first_id);
+    EXPECT_EQ(core.slam().landmarks()[0].observations, 1u);
+    // Memory 0 keeps it.
+    cfg.landmark_memory_ticks = 0;
+    RobotCore keeper(cfg, 3, {0.45, 0.6, 0.0}, Eigen::Matrix3d(Eigen::Vector3d(1e-6, 1e-6, 1e-6).asDiagonal()));
+    keeper.tick(seen, {});
+    for (int i = 0; i < 50; ++i) keeper.tick(blind, {});
+    EXPECT_EQ(keeper.slam().landmark_count(), 1u);
+}
+
 TEST(RobotCoreTest, RefusedSensorInputIsReportedAndTheTickStillRuns) {
     const MiniWorldConfig w = small_arena(RobotKind::kLowDrift);
     RobotCore core(testing::core_config_for(w, RobotKind::kLowDrift), 1, {1.0, 1.0, 0.0},

@@ -118,6 +118,8 @@ TEST(ScenarioTest, OutOfRangeValuesAreNamed) {
     EXPECT_EQ(error_of(R"({"controller": {"speed_max_mps": 0.5}})").rfind("controller.speed_max_mps:", 0), 0u);
     EXPECT_EQ(error_of(R"({"controller": {"epsilon": 1.5}})").rfind("controller.epsilon:", 0), 0u);
     EXPECT_EQ(error_of(R"({"controller": {"initial_q": 1e7}})").rfind("controller.initial_q: must be in", 0), 0u);
+    EXPECT_EQ(error_of(R"({"controller": {"landmark_memory_ticks": 5000000000}})").rfind("controller.landmark_memory_ticks:", 0),
+              0u);
     EXPECT_EQ(error_of(R"({"truth": {"sample_every": 0}})"), "truth.sample_every: must be >= 1");
     EXPECT_EQ(error_of(R"({"robots": {"noise": {"low_drift": {"position_m": -0.1}}}})"),
               "robots.noise.low_drift.position_m: must be >= 0 (got -0.1)");
