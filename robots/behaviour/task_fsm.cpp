@@ -266,10 +266,12 @@ void TaskFsm::localize(const FsmInput& in, FsmOutput& out) {
         }
     }
     if (proposal == nullptr) {
+        // Nearest first; with every slot taken, oldest first (lowest id), so that the swarm's votes gather on
+        // one proposal until it settles and frees its slot instead of spreading over all of them.
         double best = std::numeric_limits<double>::infinity();
         for (const ProposalView& p : in.proposals) {
             if (!eligible(p)) continue;
-            const double d2 = distance_sq(here, p.centre);
+            const double d2 = slots_full ? static_cast<double>(p.id) : distance_sq(here, p.centre);
             if (d2 < best || (d2 == best && proposal != nullptr && p.id < proposal->id)) {
                 best = d2;
                 proposal = &p;

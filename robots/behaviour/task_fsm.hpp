@@ -92,7 +92,8 @@ struct FsmConfig {
     /// floor(1/q_r) of the task tree (q_r = 1/4): with this many proposals open, a landmark report that would
     /// open another is rejected ("TaskTree: too many open proposals"). A robot that sees them all open does not
     /// localize a landmark farther than proposal_join_radius_m from every open proposal; it verifies the open
-    /// ones instead, the only way to free a slot. 0: no limit.
+    /// ones instead, the only way to free a slot, oldest first (lowest id) rather than nearest first, so that
+    /// votes gather on one proposal until it settles. 0: no limit.
     uint32_t max_open_proposals = 4;
     double proposal_join_radius_m = 0.05;
     /// Landmarks within this distance of a consensus-set entry are known: not reported again.

@@ -252,11 +252,12 @@ TEST(TaskFsmTest, WithEveryProposalSlotTakenALandmarkAwayFromThemIsNotReported) 
     leave_scout(fsm, scene);
     scene.landmarks = {visible_landmark(3, {1.05, 1.0})};
     scene.proposals = {{2, {1.8, 1.0}, true}, {3, {0.5, 1.0}, true}};
-    // Two open proposals, neither at the landmark: a report would open a third and be rejected.
+    // Two open proposals, neither at the landmark: a report would open a third and be rejected. The robot
+    // heads for the oldest proposal (id 2), not the nearer one.
     FsmOutput out = fsm.step(scene.input());
     EXPECT_FALSE(out.report);
     EXPECT_EQ(out.motion.mode, MotionMode::kGoTo);
-    EXPECT_EQ(out.motion.goal.x_m, 0.5);
+    EXPECT_EQ(out.motion.goal.x_m, 1.8);
     // A proposal at the landmark: the report joins it and is sent.
     scene.proposals = {{2, {1.8, 1.0}, true}, {4, {1.06, 1.0}, true}};
     out = fsm.step(scene.input());
