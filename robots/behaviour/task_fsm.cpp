@@ -248,7 +248,7 @@ void TaskFsm::localize(const FsmInput& in, FsmOutput& out) {
     }
     target_landmark_.reset();
 
-    // 2. The nearest open landmark proposal not yet visited (paper V-A: "navigates to proposed landmarks").
+    // 2. An open landmark proposal not visited lately (paper V-A: "navigates to proposed landmarks").
     std::erase_if(visited_proposals_, [&](const auto& visit) {
         if (config_.proposal_revisit_ticks > 0 && tick_ - visit.second >= config_.proposal_revisit_ticks) return true;
         for (const ProposalView& p : in.proposals) {
