@@ -1,5 +1,8 @@
 #include "chain/state/state_root.hpp"
 
+#include <algorithm>
+#include <atomic>
+
 #include "chain/trie/trie.hpp"
 #include "vm/rlp/rlp.hpp"
 
@@ -16,15 +19,22 @@ void put_slot(SecureTrie& trie, const uint256& key, const uint256& value) {
         trie.erase(bytes_view{k, 32});
 }
 
+std::atomic<uint64_t> g_next_memo_id{1};
+
 }  // namespace
 
 Hash storage_root(const Account& account) {
     if (account.storage_memo && account.storage_dirty.empty()) return account.storage_memo->root;
     auto memo = std::make_shared<StorageTrieMemo>();
+    memo->id = g_next_memo_id.fetch_add(1, std::memory_order_relaxed);
     if (account.storage_memo) {
         // Copying keeps every cached node hash: only the dirty paths are rehashed by root().
         memo->trie = account.storage_memo->trie;
-        for (const uint256& key : account.storage_dirty) {
+        memo->base_id = account.storage_memo->id;
+        memo->changed = account.storage_dirty;
+        std::sort(memo->changed.begin(), memo->changed.end());
+        memo->changed.erase(std::unique(memo->changed.begin(), memo->changed.end()), memo->changed.end());
+        for (const uint256& key : memo->changed) {
             auto it = account.storage.find(key);
             put_slot(memo->trie, key, it == account.storage.end() ? uint256{} : it->second.current);
         }

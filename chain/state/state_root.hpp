@@ -22,6 +22,12 @@ namespace swarm::chain {
 struct StorageTrieMemo {
     SecureTrie trie;
     Hash root;
+    /// Unique per memo (never reused, unlike an address), so "made from that memo" can be checked later.
+    uint64_t id = 0;
+    /// The id of the memo this one was made from (0: built from the whole storage), and the slots written in
+    /// between, sorted and unique. A store that persisted the state of the base memo writes only these.
+    uint64_t base_id = 0;
+    std::vector<uint256> changed;
 };
 
 /// The storage root of an account's current storage (every slot must be in the account's cache, which is

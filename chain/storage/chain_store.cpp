@@ -10,6 +10,7 @@
 #include <map>
 #include <system_error>
 
+#include "chain/state/state_root.hpp"
 #include "vm/crypto/keccak.hpp"
 #include "vm/rlp/rlp.hpp"
 
@@ -119,6 +120,21 @@ void write_state_diff(leveldb::WriteBatch& batch, const State* old_state, const 
         if (old != nullptr && acc.storage_memo && acc.storage_memo == old->storage_memo && acc.storage_dirty.empty() &&
             old->storage_dirty.empty())
             continue;
+        // The memo was made from the persisted one by writing `changed`: only those slots can differ, so a
+        // block costs its writes, not the size of the contract's storage.
+        if (old != nullptr && acc.storage_memo && old->storage_memo && acc.storage_dirty.empty() &&
+            old->storage_dirty.empty() && acc.storage_memo->base_id == old->storage_memo->id) {
+            for (const uint256& slot : acc.storage_memo->changed) {
+                auto it = acc.storage.find(slot);
+                const uint256 now = it == acc.storage.end() ? uint256{} : it->second.current;
+                if (now == old_state->get_storage(addr, slot)) continue;
+                if (now)
+                    batch.Put(key_slot(addr, slot), slice(rlp::encode_uint(now)));
+                else
+                    batch.Delete(key_slot(addr, slot));
+            }
+            continue;
+        }
         for (const auto& [slot, value] : acc.storage) {
             const uint256 before = old != nullptr ? old_state->get_storage(addr, slot) : uint256{};
             if (value.current == before) continue;

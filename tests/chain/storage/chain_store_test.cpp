@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <map>
 
 #include "chain/block/execute.hpp"
 #include "chain/state/state_root.hpp"
@@ -43,29 +44,51 @@ class ChainStoreTest : public ::testing::Test {
 
     /// Appends block n+1: a transfer to a fresh address and an SSTORE-free contract deploy every 2nd block.
     void extend() {
+        const uint64_t number = blocks.back().header.number + 1;
+        Transaction tx;
+        if (number % 2 == 0) {
+            // Creation whose initcode stores 1 at slot 0 and returns the one-byte code 0x00.
+            tx.data = *from_hex("600160005560016000f3");
+        } else {
+            Address to;
+            to.bytes[0] = static_cast<uint8_t>(number);
+            tx.to = to;
+            tx.value = 7;
+        }
+        append_block({tx});
+    }
+
+    /// Appends block n+1 with one call per (key, value) to `to`, whose code is kSlotWriter.
+    void extend_writes(const Address& to, const std::vector<std::pair<uint64_t, uint64_t>>& writes) {
+        std::vector<Transaction> txs;
+        for (const auto& [key, value] : writes) {
+            Transaction tx;
+            tx.to = to;
+            tx.data = bytes(64, 0);
+            store_be(tx.data.data(), uint256{key});
+            store_be(tx.data.data() + 32, uint256{value});
+            txs.push_back(tx);
+        }
+        append_block(txs);
+    }
+
+    /// Appends block n+1 with the given transactions, filling in type, chain id, nonce, gas and signature.
+    void append_block(std::vector<Transaction> txs) {
         Block b;
         b.header.parent_hash = blocks.back().hash();
         b.header.number = blocks.back().header.number + 1;
         b.header.gas_limit = 30'000'000;
         b.header.timestamp = b.header.number * 2;
-        Transaction tx;
-        tx.type = TxType::kDynamicFee;
-        tx.chain_id = 1337;
-        tx.nonce = b.header.number - 1;
-        tx.gas_limit = 100000;
-        if (b.header.number % 2 == 0) {
-            // Creation whose initcode stores 1 at slot 0 and returns the one-byte code 0x00.
-            tx.data = *from_hex("600160005560016000f3");
-        } else {
-            Address to;
-            to.bytes[0] = static_cast<uint8_t>(b.header.number);
-            tx.to = to;
-            tx.value = 7;
+        for (Transaction& tx : txs) {
+            tx.type = TxType::kDynamicFee;
+            tx.chain_id = 1337;
+            tx.nonce = next_nonce++;
+            tx.gas_limit = 100000;
+            EXPECT_TRUE(sign_transaction(tx, alice).has_value());
         }
-        EXPECT_TRUE(sign_transaction(tx, alice).has_value());
         State s = states.back();
-        auto applied = apply_candidates(s, b.header, std::vector<Transaction>{tx}, config, nullptr);
-        EXPECT_EQ(applied.included.size(), 1u);
+        auto applied = apply_candidates(s, b.header, txs, config, nullptr);
+        EXPECT_EQ(applied.included.size(), txs.size());
         b.transactions = applied.included;
         b.header.gas_used = applied.gas_used;
         b.header.transactions_root = transactions_root(b.transactions);
@@ -92,7 +115,11 @@ class ChainStoreTest : public ::testing::Test {
         ASSERT_TRUE(r.has_value()) << to_string(r.error());
     }
 
+    /// Runtime code: SSTORE(calldata[0:32], calldata[32:64]).
+    static constexpr const char* kSlotWriter = "6020356000355500";
+
     PrivateKey alice;
+    uint64_t next_nonce = 0;
     ChainConfig config;
     State state;
     Block genesis;
@@ -132,6 +159,40 @@ TEST_F(ChainStoreTest, ReopenRestoresHeadBlocksAndState) {
     auto s = (*store)->load_state();
     ASSERT_TRUE(s.has_value()) << to_string(s.error());
     EXPECT_EQ(state_root(*s), blocks.back().header.state_root) << "state restored without re-execution";
+}
+
+TEST_F(ChainStoreTest, PersistsOnlyChangedSlotsOfALargeStorageExactly) {
+    // A contract with committed storage whose slots are rewritten, zeroed, re-created and written twice in a
+    // block: the persisted head state must equal the executed one slot by slot (the store writes only the
+    // slots each block changed, chain/state/state_root.hpp).
+    Address writer;
+    writer.bytes[19] = 0x77;
+    std::map<uint256, uint256> initial;
+    for (uint64_t k = 1; k <= 50; ++k) initial[uint256{k}] = uint256{k * 10};
+    states[0].put_account(writer, 1, uint256{}, *from_hex(kSlotWriter), initial);
+    blocks[0].header.state_root = state_root(states[0]);
+    extend_writes(writer, {{1, 9}, {2, 0}, {60, 8}});
+    extend_writes(writer, {{60, 0}, {3, 0}, {61, 1}, {61, 2}});
+    extend_writes(writer, {{2, 5}, {4, 4}});
+    extend();
+    extend_writes(writer, {{5, 0}, {62, 3}, {62, 0}});
+    TempDir dir;
+    {
+        auto store = ChainStore::open(dir.str());
+        ASSERT_TRUE(store.has_value()) << to_string(store.error());
+        for (size_t i = 0; i < blocks.size(); ++i) commit_head(**store, i);
+    }
+    auto store = ChainStore::open(dir.str(), {.create_if_missing = false});
+    ASSERT_TRUE(store.has_value()) << to_string(store.error());
+    auto s = (*store)->load_state();
+    ASSERT_TRUE(s.has_value()) << to_string(s.error());
+    EXPECT_EQ(state_root(*s), blocks.back().header.state_root);
+    const State& head = states.back();
+    EXPECT_EQ(head.get_storage(writer, uint256{1}), uint256{9});
+    EXPECT_EQ(head.get_storage(writer, uint256{2}), uint256{5});
+    EXPECT_EQ(head.get_storage(writer, uint256{61}), uint256{2});
+    for (uint64_t k = 1; k <= 64; ++k)
+        EXPECT_EQ(s->get_storage(writer, uint256{k}), head.get_storage(writer, uint256{k})) << "slot " << k;
 }
 
 TEST_F(ChainStoreTest, MissingLastBatchLeavesPreviousHeadIntact) {
