@@ -4,10 +4,10 @@
 /// EIP-6780 need. Plain data; State owns every Account and is the only writer.
 
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <vector>
 
+#include "chain/state/slot_map.hpp"
 #include "vm/base/bytes.hpp"
 #include "vm/base/types.hpp"
 #include "vm/base/uint256.hpp"
@@ -27,13 +27,6 @@ inline constexpr Hash kEmptyCodeHash = [] {
     return h;
 }();
 
-/// One storage slot. `original` is the committed value at the start of the current transaction
-/// (EIP-2200 net gas metering compares against it); `current` is the live value.
-struct StorageSlot {
-    uint256 current;
-    uint256 original;
-};
-
 /// Account data and its cached storage. Slots absent from `storage` hold their committed value in the
 /// backing store (zero when there is none).
 struct Account {
@@ -42,8 +35,9 @@ struct Account {
     /// Shared so a running frame can keep its code alive while the state changes under it; never null.
     std::shared_ptr<const bytes> code = std::make_shared<const bytes>();
     Hash code_hash = kEmptyCodeHash;
-    /// Ordered so that root computation and dumps never depend on hash-table iteration order.
-    std::map<uint256, StorageSlot> storage;
+    /// Ordered so that root computation and dumps never depend on hash-table iteration order; copies share
+    /// the unwritten part (slot_map.hpp), so copying a state does not cost the size of its storage.
+    SlotMap storage;
 
     /// True when storage slots missing from `storage` must be read from the backing store. False for
     /// accounts created in this process (their storage starts empty).

@@ -42,10 +42,10 @@ const Account* State::find(const Address& addr) const noexcept {
 }
 
 StorageSlot& State::load_slot(Account& acc, const Address& addr, const uint256& key) const noexcept {
-    if (auto it = acc.storage.find(key); it != acc.storage.end()) return it->second;
     uint256 committed;
-    if (acc.storage_in_backing && backing_ != nullptr) committed = backing_->read_storage(addr, key);
-    return acc.storage.emplace(key, StorageSlot{committed, committed}).first->second;
+    if (acc.storage.get(key) == nullptr && acc.storage_in_backing && backing_ != nullptr)
+        committed = backing_->read_storage(addr, key);
+    return acc.storage.emplace(key, StorageSlot{committed, committed});
 }
 
 uint256 State::get_storage(const Address& addr, const uint256& key) const noexcept {
