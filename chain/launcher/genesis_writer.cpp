@@ -116,6 +116,7 @@ Result<GenesisPlan> make_genesis(const GenesisOptions& o) {
             tt["landmark_tolerance_um"] = tolerance_um;
             tt["distance_scale_um"] = std::max<int64_t>(1, std::llround(scenario->chain.distance_scale_m * 1e6));
             tt["free_length_scale_um"] = std::llround(scenario->chain.free_length_scale_m * 1e6);
+            if (scenario->chain.distance_penalty) tt["distance_penalty"] = true;
             // Paper V-B: in the small arena a confirmed landmark leaves the consensus set soon after confirmation.
             const uint64_t removal = scenario->chain.consensus_removal_blocks.value_or(
                 scenario->landmarks.relocate_on_confirm ? 1 : 0);

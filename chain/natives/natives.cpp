@@ -122,6 +122,7 @@ Result<std::map<uint256, uint256>> task_tree_storage(const json& params, const s
     if (r.uint64_range("neighbour_cap", cap, 1, 256)) p.neighbour_cap = static_cast<uint32_t>(cap);
     r.int64_range("distance_scale_um", p.distance_scale_um, 1, kI64Max);
     r.uint64_range("removal_delay_blocks", p.removal_delay_blocks, 0, kU64Max);
+    r.boolean("distance_penalty", p.distance_penalty);
     if (auto done = r.finish(); !done) return fail(done.error());
     if (p.q_r_num > p.q_r_den)
         return fail_msg(r.path("q_r_num") + ": q_r = q_r_num / q_r_den must be at most 1 (" +

@@ -91,6 +91,7 @@ struct TreeStorage {
         : token(s, 0, 0),
           mode(s, 0, 20),
           noise_shift(s, 0, 21),
+          distance_penalty(s, 0, 22),
           swarm_size(s, 1, 0),
           q_num(s, 1, 8),
           q_den(s, 1, 16),
@@ -120,6 +121,7 @@ struct TreeStorage {
     Value<Address> token;
     Value<uint8_t> mode;
     Value<uint8_t> noise_shift;
+    Value<uint8_t> distance_penalty;
     Value<uint64_t> swarm_size;
     Value<uint64_t> q_num;
     Value<uint64_t> q_den;
@@ -187,7 +189,8 @@ struct Decoded {
                a.p.root_tolerance_um == b.p.root_tolerance_um &&
                a.p.landmark_tolerance_um == b.p.landmark_tolerance_um &&
                a.p.max_descent_steps == b.p.max_descent_steps && a.p.neighbour_cap == b.p.neighbour_cap &&
-               a.p.distance_scale_um == b.p.distance_scale_um && a.p.removal_delay_blocks == b.p.removal_delay_blocks;
+               a.p.distance_scale_um == b.p.distance_scale_um && a.p.removal_delay_blocks == b.p.removal_delay_blocks &&
+               a.p.distance_penalty == b.p.distance_penalty;
     }
 };
 
@@ -222,6 +225,7 @@ std::optional<Decoded> read_params(StorageBackend& s) {
     d.p.root_tolerance_um = t.root_tol.get();
     d.p.landmark_tolerance_um = t.landmark_tol.get();
     d.p.distance_scale_um = t.distance_scale.get();
+    d.p.distance_penalty = t.distance_penalty.get() != 0;
     d.p.per_robot_balance = t.per_robot.get();
     if (!s.ok() || !validate(d.p)) return std::nullopt;
     auto r = grf_params(d.p.root_length_scale_um, d.p.grf_noise_shift, d.p.neighbour_cap);
@@ -361,12 +365,23 @@ void put_word(bytes& b, const uint256& v) {
     b.append(w, 32);
 }
 
-/// (1 - d) of eq. 4 as Fixed48 raw: d = min(|a - b| / scale, 1).
-int64_t one_minus_distance(Point a, Point b, int64_t scale) {
+/// (1 - d) of eq. 4 as Fixed48 raw, d = |a - b| / scale: capped at 1 (so the result is in [0, 1]), or with
+/// `uncapped` capped at kMaxPenaltyDistance only (the result may be negative).
+constexpr int64_t kMaxPenaltyDistance = 64;
+int64_t one_minus_distance(Point a, Point b, int64_t scale, bool uncapped = false) {
     const vm::wide::i128 dx = vm::wide::i128{a.x_um} - b.x_um, dy = vm::wide::i128{a.y_um} - b.y_um;
     const uint256 d2{static_cast<uint64_t>(dx * dx + dy * dy),
                      static_cast<uint64_t>(static_cast<vm::wide::u128>(dx * dx + dy * dy) >> 64), 0, 0};
     const uint256 s2 = uint256{static_cast<uint64_t>(scale)} * uint256{static_cast<uint64_t>(scale)};
+    if (uncapped && d2 >= s2) {
+        // d >= 1: (1 - d) <= 0, with d at most kMaxPenaltyDistance; sqrt(d2 / s2) * 2^48 via isqrt of a
+        // quotient below 2^108 (d2 / s2 < 2^12 after the cap).
+        const uint256 cap2 = s2 * uint256{static_cast<uint64_t>(kMaxPenaltyDistance * kMaxPenaltyDistance)};
+        const uint256 dd2 = d2 < cap2 ? d2 : cap2;
+        const uint256 q = (dd2 << 96) / s2;
+        const vm::wide::u128 qq = (static_cast<vm::wide::u128>(q.w[1]) << 64) | q.w[0];
+        return Fixed48::kOneRaw - static_cast<int64_t>(vm::wide::isqrt(qq).root);
+    }
     if (d2 >= s2) return 0;
     // sqrt(d2 / s2) * 2^48 = isqrt(d2 * 2^96 / s2), below 2^48.
     const uint256 q = (d2 << 96) / s2;
@@ -721,11 +736,12 @@ class TaskTree final : public vm::native::NativeContract {
 
         // eq. 4's task terms for winning landmark reports: per N1 cluster, over its unsettled reports.
         std::vector<uint256> task(winners.size());
+        std::vector<uint256> penalty(winners.size());  // eq. 4's negative terms (distance_penalty only)
         if (landmark_wins && tx.d.p.mode == Mode::h && tx.d.il) {
             // Per N1 cluster (named by its first member): (1 - d) of each pending member, and their sum.
             struct Group {
                 std::map<uint32_t, int64_t> weight;  // report id -> (1 - d) in Fixed48 raw
-                vm::wide::u128 sum = 0;
+                vm::wide::u128 sum = 0;              // of the positive weights (all of them unless distance_penalty)
                 bool ok = false;
             };
             std::map<uint32_t, Group> groups;
@@ -751,9 +767,10 @@ class TaskTree final : public vm::native::NativeContract {
                     if (centre) {
                         g.ok = true;
                         for (size_t k = 0; k < ids.size(); ++k) {
-                            const int64_t v = one_minus_distance(obs[k], *centre, tx.d.p.distance_scale_um);
+                            const int64_t v = one_minus_distance(obs[k], *centre, tx.d.p.distance_scale_um,
+                                                                 tx.d.p.distance_penalty);
                             g.weight[ids[k]] = v;
-                            g.sum += static_cast<vm::wide::u128>(v);
+                            if (v > 0) g.sum += static_cast<vm::wide::u128>(v);
                         }
                     }
                 }
@@ -761,7 +778,10 @@ class TaskTree final : public vm::native::NativeContract {
                 const int64_t own = own_it == g.weight.end() ? 0 : own_it->second;
                 if (!g.ok || g.sum == 0 || own == 0) continue;
                 const uint256 s{static_cast<uint64_t>(g.sum), static_cast<uint64_t>(g.sum >> 64), 0, 0};
-                task[i] = tx.d.il * uint256{static_cast<uint64_t>(own)} / s;
+                if (own > 0)
+                    task[i] = tx.d.il * uint256{static_cast<uint64_t>(own)} / s;
+                else
+                    penalty[i] = tx.d.il * uint256{static_cast<uint64_t>(-own)} / s;
             }
         }
         if (!landmark_wins)
@@ -789,9 +809,12 @@ class TaskTree final : public vm::native::NativeContract {
             const Rep r = tr.reps[id];
             const uint256 m0 = r.deposit + share + uint256{i < rem ? 1u : 0u};
             const uint256 t = m0 ? task[i] : uint256{};
-            if (m0) token_ok(tx, token::transfer(tx.ctx, tx.d.p.token, r.robot, m0));
+            // A penalty withholds part of m0 (at most all of it); the withheld tokens leave the supply.
+            const uint256 pen = penalty[i] < m0 ? penalty[i] : m0;
+            if (m0 != pen) token_ok(tx, token::transfer(tx.ctx, tx.d.p.token, r.robot, m0 - pen));
+            if (pen) token_ok(tx, token::burn(tx.ctx, tx.d.p.token, tx.ctx.self(), pen));
             if (t) token_ok(tx, token::mint(tx.ctx, tx.d.p.token, r.robot, t));
-            account(tx, id, uint256{}, kStatusWon, from_u256(m0 + t));
+            account(tx, id, uint256{}, kStatusWon, from_u256(m0 - pen + t));
         }
         for (uint32_t id : losers) {
             const Rep r = tr.reps[id];
@@ -1318,6 +1341,7 @@ Result<std::map<uint256, uint256>, TaskTreeError> genesis_storage(const TaskTree
     t.root_tol.set(params.root_tolerance_um);
     t.landmark_tol.set(params.landmark_tolerance_um);
     t.distance_scale.set(params.distance_scale_um);
+    t.distance_penalty.set(params.distance_penalty ? 1 : 0);
     t.per_robot.set(params.per_robot_balance);
     return storage.slots();
 }

@@ -144,6 +144,12 @@ struct TaskTreeParams {
     /// JSON: "distance_scale_um": d(.,.) of eq. 4 is the Euclidean distance divided by this, capped at 1.
     /// Default 100,000 um (10 cm). >= 1.
     int64_t distance_scale_um = 100'000;
+    /// JSON: "distance_penalty": eq. 4 with d uncapped, so that a landmark report farther than
+    /// distance_scale_um from its cluster's centre has a negative (1 - d) and is penalized ("penalizing
+    /// inaccurate reports (4)", paper §V-D): the reports with (1 - d) > 0 share I_L in proportion to it, and
+    /// a report with (1 - d) < 0 loses I_L (d - 1) / (sum of the positive terms) of its payout m0, at most m0.
+    /// Default false: d capped at 1, an inaccurate report is merely not rewarded.
+    bool distance_penalty = false;
     /// JSON: "removal_delay_blocks": a confirmed landmark leaves the consensus set this many blocks after
     /// its confirmation (the small-arena rule, §V-B). 0 (the default) keeps landmarks for good.
     uint64_t removal_delay_blocks = 0;

@@ -324,6 +324,7 @@ void read_scenario(const Json& root, Scenario& s) {
         r.number("cluster_radius_m", s.chain.cluster_radius_m);
         r.number("link_tolerance_m", s.chain.link_tolerance_m);
         r.number("distance_scale_m", s.chain.distance_scale_m);
+        r.boolean("distance_penalty", s.chain.distance_penalty);
         r.number("free_length_scale_m", s.chain.free_length_scale_m);
         if (r.has("consensus_removal_blocks")) {
             uint64_t removal = 0;
@@ -656,6 +657,7 @@ std::string to_json(const Scenario& s) {
                       {"cluster_radius_m", s.chain.cluster_radius_m},
                       {"link_tolerance_m", s.chain.link_tolerance_m},
                       {"distance_scale_m", s.chain.distance_scale_m},
+                      {"distance_penalty", s.chain.distance_penalty},
                       {"free_length_scale_m", s.chain.free_length_scale_m}};
         if (s.chain.consensus_removal_blocks) j["chain"]["consensus_removal_blocks"] = *s.chain.consensus_removal_blocks;
         j["controller"] = {{"navigation", s.controller.navigation},

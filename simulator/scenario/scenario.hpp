@@ -102,6 +102,8 @@ struct Scenario {
         double link_tolerance_m = 0.025;
         /// Eq. 4's distance scale: d = min(|report - centre| / distance_scale_m, 1); see scenarios/README.md.
         double distance_scale_m = 0.005;
+        /// Eq. 4 with d uncapped: reports farther than distance_scale_m from the centre are penalized.
+        bool distance_penalty = false;
         /// The free-space node's GRF length scale (eq. 8, sigma = sqrt(l)); see scenarios/README.md.
         double free_length_scale_m = 0.05;
         /// Blocks a confirmed landmark stays in the consensus set; 0: for good. Unset: 1 when landmarks

@@ -67,11 +67,14 @@ TEST(ScenarioTest, ShippedSmallArenaIsTheDefault) {
     ASSERT_TRUE(file) << file.error().message;
     Scenario defaults;
     defaults.description = file->description;
-    // The four choices scenarios/README.md documents for the bundled small arena: its landmarks stay where they
-    // are and leave the consensus set one block after each confirmation; eq. 4's 2 mm scale; a 30 s map memory.
+    // The choices scenarios/README.md documents for the bundled small arena: its landmarks stay where they are
+    // and leave the consensus set one block after each confirmation; eq. 4 penalizes reports beyond its 5 mm
+    // scale; a 7.5 cm free-space length scale; a 30 s map memory.
     defaults.landmarks.relocate_on_confirm = false;
     defaults.chain.consensus_removal_blocks = 1;
-    defaults.chain.distance_scale_m = 0.002;
+    defaults.chain.distance_scale_m = 0.005;
+    defaults.chain.distance_penalty = true;
+    defaults.chain.free_length_scale_m = 0.075;
     defaults.controller.landmark_memory_ticks = 300;
     EXPECT_EQ(to_json(*file), to_json(defaults));
 }

@@ -209,6 +209,7 @@ class Model {
             left[r.robot] -= burns[id];
         }
         std::vector<double> task(winners.size(), 0.0);
+        std::vector<double> penalty(winners.size(), 0.0);
         if (lw && il_ > 0) {
             for (size_t i = 0; i < winners.size(); ++i) {
                 const auto members = *n1_.cluster_of(reps_[winners[i]].local);
@@ -220,12 +221,13 @@ class Model {
                 for (uint32_t id : ids) {
                     const double dx = static_cast<double>(reps_[id].p.x_um - c.x_um);
                     const double dy = static_cast<double>(reps_[id].p.y_um - c.y_um);
-                    const double v =
-                        1.0 - std::min(std::sqrt(dx * dx + dy * dy) / static_cast<double>(p_.distance_scale_um), 1.0);
-                    sum += v;
+                    const double d = std::sqrt(dx * dx + dy * dy) / static_cast<double>(p_.distance_scale_um);
+                    const double v = 1.0 - std::min(d, p_.distance_penalty ? 64.0 : 1.0);
+                    if (v > 0) sum += v;
                     if (id == winners[i]) own = v;
                 }
                 if (sum > 0 && own > 0) task[i] = il_ * own / sum;
+                if (sum > 0 && own < 0) penalty[i] = il_ * -own / sum;
             }
         } else if (!lw) {
             for (size_t i = 0; i < winners.size(); ++i) task[i] = ie_ * reps_[winners[i]].varred;
@@ -236,9 +238,10 @@ class Model {
             Rep& r = reps_[winners[i]];
             const double m0 = r.deposit + share;
             const double t = m0 > 0 ? task[i] : 0.0;
-            wallets_[r.robot] += m0 + t;
-            supply_ += t;
-            rewards[winners[i]] += m0 + t;
+            const double pen = std::min(penalty[i], m0);
+            wallets_[r.robot] += m0 - pen + t;
+            supply_ += t - pen;
+            rewards[winners[i]] += m0 - pen + t;
             r.deposit = 0;
             r.status = kStatusWon;
             retire(winners[i]);
@@ -292,10 +295,14 @@ bool close(long double got, long double want) {
     return std::fabs(got - want) <= 1e-9L * std::fabs(want) + 1e4L;  // 1e4 base units: integer floors
 }
 
-void run(Mode mode, uint64_t seed, size_t target) {
+void run(Mode mode, uint64_t seed, size_t target, int64_t penalty_scale_um = 0) {
     TaskTreeParams p;
     p.mode = mode;
     p.swarm_size = 10;
+    if (penalty_scale_um > 0) {
+        p.distance_penalty = true;
+        p.distance_scale_um = penalty_scale_um;
+    }
     std::mt19937_64 rng(seed);
     std::vector<uint256> balances;
     std::vector<double> dbl;
@@ -368,6 +375,10 @@ void run(Mode mode, uint64_t seed, size_t target) {
 
 TEST(TaskTreeReferenceModelTest, ModeHAgreesOnEveryRewardAndBalance) {
     run(Mode::h, 42, 2000);
+}
+// Eq. 4 with d uncapped at a scale below the reports' 8 mm noise: most clusters hold penalized reports.
+TEST(TaskTreeReferenceModelTest, ModeHWithDistancePenaltyAgreesOnEveryRewardAndBalance) {
+    run(Mode::h, 44, 1500, 8'000);
 }
 TEST(TaskTreeReferenceModelTest, ModeMAgreesOnEveryRewardAndBalance) {
     run(Mode::m, 43, 600);

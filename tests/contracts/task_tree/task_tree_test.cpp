@@ -200,6 +200,30 @@ TEST(TaskTreeTest, EquationFourSplitsByDistanceToTheDepositWeightedCentre) {
     expect_near_rel(reward_of(c, 1), 25 * kEld + il * 1.0L / 2.8L, "centre");
 }
 
+TEST(TaskTreeTest, EquationFourWithDistancePenaltyWithholdsPartOfAFarReportsPayout) {
+    TaskTreeParams p;
+    p.swarm_size = 4;
+    p.distance_scale_um = 10'000;
+    p.distance_penalty = true;
+    Harness h(p, equal_balances(4));
+    const auto& r = h.robots();
+    const long double supply0 = to_ld(h.supply());
+    ASSERT_TRUE(h.submit(r[0], kP.x_um, kP.y_um, kTaskLandmark).ok);
+    ASSERT_TRUE(h.submit(r[1], kP.x_um + 4'000, kP.y_um, kTaskLandmark).ok);
+    const Submission c = h.submit(r[2], kP.x_um + 20'000, kP.y_um, kTaskLandmark);
+    ASSERT_TRUE(c.ok);
+    ASSERT_EQ(c.confirmed.size(), 1u) << "the three reports must form one verified cluster";
+    // Centre 8 mm: d = 0.8, 0.4 and 1.2, so (1 - d) = 0.2, 0.6 and -0.2. The positive terms share I_L
+    // (0.2 : 0.6 of 0.8); the far report loses I_L 0.2 / 0.8 of its m0 = 25, which leaves the supply.
+    EXPECT_EQ(c.confirmed[0].second, (Point{kP.x_um + 8'000, kP.y_um}));
+    const long double il = 400.0L / 15.0L * kEld;
+    expect_near_rel(reward_of(c, 0), 25 * kEld + il * 0.25L, "near the centre");
+    expect_near_rel(reward_of(c, 1), 25 * kEld + il * 0.75L, "nearest the centre");
+    expect_near_rel(reward_of(c, 2), -25 * kEld + 25 * kEld - il * 0.25L, "far: deposit, then m0 less the penalty");
+    expect_near_rel(to_ld(h.supply()), supply0 + il - il * 0.25L, "minted I_L, withheld the penalty");
+    h.check_conservation();
+}
+
 TEST(TaskTreeTest, AtMostFloorOneOverQrOpenProposals) {
     TaskTreeParams p;
     p.swarm_size = 6;
