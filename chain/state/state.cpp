@@ -43,7 +43,8 @@ const Account* State::find(const Address& addr) const noexcept {
 
 StorageSlot& State::load_slot(Account& acc, const Address& addr, const uint256& key) const noexcept {
     uint256 committed;
-    if (acc.storage.get(key) == nullptr && acc.storage_in_backing && backing_ != nullptr)
+    // Only a backed account looks the slot up first; an in-memory one goes straight to emplace's one search.
+    if (acc.storage_in_backing && backing_ != nullptr && acc.storage.get(key) == nullptr)
         committed = backing_->read_storage(addr, key);
     return acc.storage.emplace(key, StorageSlot{committed, committed});
 }

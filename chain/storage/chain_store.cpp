@@ -102,6 +102,16 @@ bool same_fields(const Account& a, const Account& b) {
     return a.nonce == b.nonce && a.balance == b.balance && a.code_hash == b.code_hash;
 }
 
+// Puts a slot's new value, or deletes the slot when it became zero; nothing when it did not change.
+void write_slot(leveldb::WriteBatch& batch, const Address& addr, const uint256& slot, const uint256& now,
+                const uint256& before) {
+    if (now == before) return;
+    if (now)
+        batch.Put(key_slot(addr, slot), slice(rlp::encode_uint(now)));
+    else
+        batch.Delete(key_slot(addr, slot));
+}
+
 // Writes the difference between the persisted flat state `old_state` (null: nothing persisted) and
 // `new_state`. Iteration order of the unordered account maps does not matter: a batch's effect is the same
 // whatever order its independent keys are put in.
@@ -124,25 +134,13 @@ void write_state_diff(leveldb::WriteBatch& batch, const State* old_state, const 
         // block costs its writes, not the size of the contract's storage.
         if (old != nullptr && acc.storage_memo && old->storage_memo && acc.storage_dirty.empty() &&
             old->storage_dirty.empty() && acc.storage_memo->base_id == old->storage_memo->id) {
-            for (const uint256& slot : acc.storage_memo->changed) {
-                auto it = acc.storage.find(slot);
-                const uint256 now = it == acc.storage.end() ? uint256{} : it->second.current;
-                if (now == old_state->get_storage(addr, slot)) continue;
-                if (now)
-                    batch.Put(key_slot(addr, slot), slice(rlp::encode_uint(now)));
-                else
-                    batch.Delete(key_slot(addr, slot));
-            }
+            for (const uint256& slot : acc.storage_memo->changed)
+                write_slot(batch, addr, slot, new_state.get_storage(addr, slot), old_state->get_storage(addr, slot));
             continue;
         }
-        for (const auto& [slot, value] : acc.storage) {
-            const uint256 before = old != nullptr ? old_state->get_storage(addr, slot) : uint256{};
-            if (value.current == before) continue;
-            if (value.current)
-                batch.Put(key_slot(addr, slot), slice(rlp::encode_uint(value.current)));
-            else
-                batch.Delete(key_slot(addr, slot));
-        }
+        for (const auto& [slot, value] : acc.storage)
+            write_slot(batch, addr, slot, value.current,
+                       old != nullptr ? old_state->get_storage(addr, slot) : uint256{});
         if (old != nullptr) {
             for (const auto& [slot, value] : old->storage)
                 if (value.current && acc.storage.find(slot) == acc.storage.end()) batch.Delete(key_slot(addr, slot));

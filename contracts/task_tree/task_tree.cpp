@@ -373,18 +373,11 @@ int64_t one_minus_distance(Point a, Point b, int64_t scale, bool uncapped = fals
     const uint256 d2{static_cast<uint64_t>(dx * dx + dy * dy),
                      static_cast<uint64_t>(static_cast<vm::wide::u128>(dx * dx + dy * dy) >> 64), 0, 0};
     const uint256 s2 = uint256{static_cast<uint64_t>(scale)} * uint256{static_cast<uint64_t>(scale)};
-    if (uncapped && d2 >= s2) {
-        // d >= 1: (1 - d) <= 0, with d at most kMaxPenaltyDistance; sqrt(d2 / s2) * 2^48 via isqrt of a
-        // quotient below 2^108 (d2 / s2 < 2^12 after the cap).
-        const uint256 cap2 = s2 * uint256{static_cast<uint64_t>(kMaxPenaltyDistance * kMaxPenaltyDistance)};
-        const uint256 dd2 = d2 < cap2 ? d2 : cap2;
-        const uint256 q = (dd2 << 96) / s2;
-        const vm::wide::u128 qq = (static_cast<vm::wide::u128>(q.w[1]) << 64) | q.w[0];
-        return Fixed48::kOneRaw - static_cast<int64_t>(vm::wide::isqrt(qq).root);
-    }
-    if (d2 >= s2) return 0;
-    // sqrt(d2 / s2) * 2^48 = isqrt(d2 * 2^96 / s2), below 2^48.
-    const uint256 q = (d2 << 96) / s2;
+    if (d2 >= s2 && !uncapped) return 0;
+    const uint256 cap2 = s2 * uint256{static_cast<uint64_t>(kMaxPenaltyDistance * kMaxPenaltyDistance)};
+    const uint256 dc2 = d2 < cap2 ? d2 : cap2;
+    // sqrt(d2 / s2) * 2^48 = isqrt(d2 * 2^96 / s2), below 2^48 * kMaxPenaltyDistance (the quotient below 2^108).
+    const uint256 q = (dc2 << 96) / s2;
     const vm::wide::u128 qq = (static_cast<vm::wide::u128>(q.w[1]) << 64) | q.w[0];
     const int64_t d = static_cast<int64_t>(vm::wide::isqrt(qq).root);
     return Fixed48::kOneRaw - d;
@@ -767,8 +760,8 @@ class TaskTree final : public vm::native::NativeContract {
                     if (centre) {
                         g.ok = true;
                         for (size_t k = 0; k < ids.size(); ++k) {
-                            const int64_t v = one_minus_distance(obs[k], *centre, tx.d.p.distance_scale_um,
-                                                                 tx.d.p.distance_penalty);
+                            const int64_t v =
+                                one_minus_distance(obs[k], *centre, tx.d.p.distance_scale_um, tx.d.p.distance_penalty);
                             g.weight[ids[k]] = v;
                             if (v > 0) g.sum += static_cast<vm::wide::u128>(v);
                         }
