@@ -339,6 +339,7 @@ void read_scenario(const Json& root, Scenario& s) {
         r.number("epsilon", s.controller.epsilon);
         r.number("initial_q", s.controller.initial_q);
         r.integer("landmark_memory_ticks", s.controller.landmark_memory_ticks);
+        r.integer("min_landmark_observations", s.controller.min_landmark_observations);
         r.number("speed_min_mps", s.controller.speed_min_mps);
         r.number("speed_max_mps", s.controller.speed_max_mps);
         r.number("communication_range_m", s.controller.communication_range_m);
@@ -488,6 +489,8 @@ void validate_all(const Scenario& s) {
     require(c.initial_q >= -1e6 && c.initial_q <= 1e6, "controller.initial_q",
             "must be in [-1e6, 1e6] tokens (got " + fmt(c.initial_q) + ")");
     require(c.landmark_memory_ticks <= 4'000'000'000, "controller.landmark_memory_ticks", "must be at most 4000000000");
+    require(c.min_landmark_observations >= 1 && c.min_landmark_observations <= 1'000'000,
+            "controller.min_landmark_observations", "must be in [1, 1000000]");
     non_negative(c.speed_min_mps, "controller.speed_min_mps");
     require(c.speed_min_mps <= c.speed_max_mps, "controller.speed_min_mps", "must be <= controller.speed_max_mps");
     require(c.speed_max_mps <= rb.body.max_linear_mps, "controller.speed_max_mps",
@@ -664,6 +667,7 @@ std::string to_json(const Scenario& s) {
                            {"epsilon", s.controller.epsilon},
                            {"initial_q", s.controller.initial_q},
                            {"landmark_memory_ticks", s.controller.landmark_memory_ticks},
+                           {"min_landmark_observations", s.controller.min_landmark_observations},
                            {"speed_min_mps", s.controller.speed_min_mps},
                            {"speed_max_mps", s.controller.speed_max_mps},
                            {"communication_range_m", s.controller.communication_range_m},

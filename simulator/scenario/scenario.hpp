@@ -118,6 +118,8 @@ struct Scenario {
         double initial_q = 0.0;
         /// Ticks a robot keeps an EKF landmark it no longer observes (0: for the whole run).
         uint64_t landmark_memory_ticks = 0;
+        /// EKF updates of a landmark before a robot may report it.
+        uint64_t min_landmark_observations = 5;
         double speed_min_mps = 0.07;
         double speed_max_mps = 0.18;
         double communication_range_m = 0.3;

@@ -76,6 +76,7 @@ TEST(SetupTest, WmsrRandomWalkAndOverridesApply) {
     };
     replace("\"enabled\": true", "\"enabled\": false");
     replace("\"navigation\": \"grf\"", "\"navigation\": \"random\"");
+    replace("\"min_landmark_observations\": 5", "\"min_landmark_observations\": 40");
     ControllerOverrides o;
     o.max_resubmits = 5;
     o.report_timeout_ticks = 40;
@@ -87,6 +88,7 @@ TEST(SetupTest, WmsrRandomWalkAndOverridesApply) {
     EXPECT_TRUE(s->core.navigator.random_walk_only);
     EXPECT_EQ(s->core.fsm.max_resubmits, 5u);
     EXPECT_EQ(s->core.fsm.report_timeout_ticks, 40u);
+    EXPECT_EQ(s->core.fsm.min_landmark_observations, 40u);
     EXPECT_EQ(s->core.ekf.association, AssociationMode::kSensorId);
     EXPECT_EQ(s->core.kind, RobotKind::kMalicious);
 }

@@ -69,13 +69,14 @@ TEST(ScenarioTest, ShippedSmallArenaIsTheDefault) {
     defaults.description = file->description;
     // The choices scenarios/README.md documents for the bundled small arena: its landmarks stay where they are
     // and leave the consensus set one block after each confirmation; eq. 4 penalizes reports beyond its 5 mm
-    // scale; a 7.5 cm free-space length scale; a 30 s map memory.
+    // scale; a 7.5 cm free-space length scale; a 30 s map memory; 40 landmark readings before a report.
     defaults.landmarks.relocate_on_confirm = false;
     defaults.chain.consensus_removal_blocks = 1;
     defaults.chain.distance_scale_m = 0.005;
     defaults.chain.distance_penalty = true;
     defaults.chain.free_length_scale_m = 0.075;
     defaults.controller.landmark_memory_ticks = 300;
+    defaults.controller.min_landmark_observations = 40;
     EXPECT_EQ(to_json(*file), to_json(defaults));
 }
 
@@ -125,6 +126,8 @@ TEST(ScenarioTest, OutOfRangeValuesAreNamed) {
     EXPECT_EQ(error_of(R"({"controller": {"initial_q": 1e7}})").rfind("controller.initial_q: must be in", 0), 0u);
     EXPECT_EQ(error_of(R"({"controller": {"landmark_memory_ticks": 5000000000}})").rfind("controller.landmark_memory_ticks:", 0),
               0u);
+    EXPECT_EQ(error_of(R"({"controller": {"min_landmark_observations": 0}})"),
+              "controller.min_landmark_observations: must be in [1, 1000000]");
     EXPECT_EQ(error_of(R"({"truth": {"sample_every": 0}})"), "truth.sample_every: must be >= 1");
     EXPECT_EQ(error_of(R"({"robots": {"noise": {"low_drift": {"position_m": -0.1}}}})"),
               "robots.noise.low_drift.position_m: must be >= 0 (got -0.1)");
