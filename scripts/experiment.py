@@ -271,6 +271,22 @@ def task_selection(run, from_tick=0):
     return {k: (v[0] / (v[0] + v[1]) if v[0] + v[1] else float("nan")) for k, v in counts.items()}
 
 
+def greedy_selection(run):
+    """Per robot type: the share of its task choices (each Scout -> task transition of ticks.csv) at which the
+    bandit's greedy arm, argmax Q at that tick, was landmark localization; ties are left out. This is the
+    choice without epsilon's random picks (an epsilon-greedy robot follows it with probability 1 - epsilon / 2)."""
+    counts = {}
+    for i, rows in run["ticks"].items():
+        c = counts.setdefault(run["types"][i], [0, 0])
+        for prev, row in zip(rows, rows[1:]):
+            if prev["state"] != "scout" or row["state"] == "scout":
+                continue
+            ql, qf = float(prev["q_landmark"]), float(prev["q_free_space"])
+            if ql != qf:
+                c[0 if ql > qf else 1] += 1
+    return {k: (v[0] / (v[0] + v[1]) if v[0] + v[1] else float("nan")) for k, v in counts.items()}
+
+
 def series_by_type(run, column, every=50):
     """Mean of a tick column per robot type, sampled every `every` ticks: {type: (ticks, values)}."""
     out = {}
@@ -396,6 +412,9 @@ def analyse(exp, out, reps):
             per = [task_selection(r, half) for r in rs]
             res["landmark_choice_share_second_half"] = {k: stats([p.get(k, float("nan")) for p in per])
                                                         for k in sorted({k for p in per for k in p})}
+            per = [greedy_selection(r) for r in rs]
+            res["landmark_greedy_share"] = {k: stats([p.get(k, float("nan")) for p in per])
+                                            for k in sorted({k for p in per for k in p})}
         if "consensus_error" in exp["analyses"]:
             after = exp["paper"].get("consensus_error", {}).get("after_confirmation", 10)
             errs = [consensus_errors(r) for r in rs]
@@ -488,7 +507,8 @@ def comparisons(exp, results):
     """Rows (what, paper, measured, verdict) for the report."""
     rows, v, paper = [], results["variants"], exp["paper"]
     ts = paper.get("task_selection")
-    for key, when in (("landmark_choice_share", "whole run"), ("landmark_choice_share_second_half", "second half")):
+    for key, when in (("landmark_choice_share", "whole run"), ("landmark_choice_share_second_half", "second half"),
+                      ("landmark_greedy_share", "whole run, greedy arm only: epsilon's random picks left out")):
         if not (ts and ts["variant"] in v and key in v[ts["variant"]]):
             continue
         share = v[ts["variant"]][key]

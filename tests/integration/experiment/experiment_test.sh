@@ -31,6 +31,25 @@ print("results ok")
 PY
 grep -q '^| measure | paper | measured |' "$out/exp/report.md" || { echo "report.md has no comparison table"; exit 1; }
 
+# The greedy-arm share: a choice counts for the arm with the larger Q on the last Scout tick before it; ties
+# are left out.
+/usr/bin/python3 - "$here/../../../scripts/experiment.py" <<'PY'
+import importlib.util, sys
+spec = importlib.util.spec_from_file_location("experiment", sys.argv[1])
+m = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(m)
+def row(state, ql, qf):
+    return {"state": state, "q_landmark": str(ql), "q_free_space": str(qf)}
+ld = [row("scout", 1, 0), row("landmark_localization", 1, 0), row("report", 1, 0),
+      row("scout", 2, 3), row("free_space_exploration", 2, 3),
+      row("scout", 4, 3), row("scout", 4, 3), row("free_space_exploration", 4, 3),  # a random pick: still greedy L
+      row("scout", 5, 5), row("landmark_localization", 5, 5)]                        # a tie: left out
+hd = [row("scout", -1, 2), row("landmark_localization", -1, 2)]
+got = m.greedy_selection({"ticks": {0: ld, 1: hd}, "types": ["low_drift", "high_drift"]})
+assert abs(got["low_drift"] - 2 / 3) < 1e-12 and got["high_drift"] == 0.0, got
+print("greedy share ok")
+PY
+
 # Resuming: a second call finds every summary.json and runs nothing.
 "$swarm" experiment "$here/tiny_experiment.json" --reps 1 --out "$out/exp" 2> "$out/stderr2" > /dev/null
 grep -q '\[2/2\] runs done' "$out/stderr2" || { echo "resume did not skip the finished runs"; cat "$out/stderr2"; exit 1; }
