@@ -257,6 +257,16 @@ def load_run(rdir, scenario):
 
 # ---- metrics ----------------------------------------------------------------------------------------------------
 
+def landmark_shares(counts):
+    """{type: [landmark, free space]} counts -> {type: landmark share} (NaN without any choice)."""
+    return {k: (v[0] / (v[0] + v[1]) if v[0] + v[1] else float("nan")) for k, v in counts.items()}
+
+
+def stats_by_type(per_run):
+    """[{type: value} per run] -> {type: stats over the runs}."""
+    return {k: stats([p.get(k, float("nan")) for p in per_run]) for k in sorted({k for p in per_run for k in p})}
+
+
 def task_selection(run, from_tick=0):
     """Per robot type: the share of its task choices that were landmark localization (first attempts only),
     counting reports made at or after from_tick."""
@@ -268,7 +278,7 @@ def task_selection(run, from_tick=0):
             if int(row.get("attempt", 0) or 0) > 0 or int(row["tick"]) < from_tick:
                 continue
             c[0 if row.get("chosen_task", row["task"]) == "landmark" else 1] += 1
-    return {k: (v[0] / (v[0] + v[1]) if v[0] + v[1] else float("nan")) for k, v in counts.items()}
+    return landmark_shares(counts)
 
 
 def greedy_selection(run):
@@ -284,7 +294,7 @@ def greedy_selection(run):
             ql, qf = float(prev["q_landmark"]), float(prev["q_free_space"])
             if ql != qf:
                 c[0 if ql > qf else 1] += 1
-    return {k: (v[0] / (v[0] + v[1]) if v[0] + v[1] else float("nan")) for k, v in counts.items()}
+    return landmark_shares(counts)
 
 
 def series_by_type(run, column, every=50):
@@ -404,17 +414,11 @@ def analyse(exp, out, reps):
     for name, rs in runs.items():
         res = {"runs": len(rs)}
         if "task_selection" in exp["analyses"]:
-            per = [task_selection(r) for r in rs]
-            res["landmark_choice_share"] = {k: stats([p.get(k, float("nan")) for p in per])
-                                            for k in sorted({k for p in per for k in p})}
+            res["landmark_choice_share"] = stats_by_type([task_selection(r) for r in rs])
             # After the first half of the run: the bandits have had time to learn (Q-values start at 0).
             half = exp["_scenario"].get("time", {}).get("duration_ticks", 18000) // 2
-            per = [task_selection(r, half) for r in rs]
-            res["landmark_choice_share_second_half"] = {k: stats([p.get(k, float("nan")) for p in per])
-                                                        for k in sorted({k for p in per for k in p})}
-            per = [greedy_selection(r) for r in rs]
-            res["landmark_greedy_share"] = {k: stats([p.get(k, float("nan")) for p in per])
-                                            for k in sorted({k for p in per for k in p})}
+            res["landmark_choice_share_second_half"] = stats_by_type([task_selection(r, half) for r in rs])
+            res["landmark_greedy_share"] = stats_by_type([greedy_selection(r) for r in rs])
         if "consensus_error" in exp["analyses"]:
             after = exp["paper"].get("consensus_error", {}).get("after_confirmation", 10)
             errs = [consensus_errors(r) for r in rs]
@@ -508,7 +512,7 @@ def comparisons(exp, results):
     rows, v, paper = [], results["variants"], exp["paper"]
     ts = paper.get("task_selection")
     for key, when in (("landmark_choice_share", "whole run"), ("landmark_choice_share_second_half", "second half"),
-                      ("landmark_greedy_share", "whole run, greedy arm only: epsilon's random picks left out")):
+                      ("landmark_greedy_share", "whole run, the greedy arm at each choice, as if epsilon were 0")):
         if not (ts and ts["variant"] in v and key in v[ts["variant"]]):
             continue
         share = v[ts["variant"]][key]
