@@ -211,6 +211,22 @@ TEST(ScenarioTest, NoiseOverridesChainThroughDefaults) {
     EXPECT_EQ(s->robots.noise_malicious, s->robots.noise_low_drift);
 }
 
+TEST(ScenarioTest, MaliciousSmallArenaDiffersOnlyInItsRobots) {
+    // Fig. 8's swarm must carry every setting of the small arena (tuned there), with one high-drift robot
+    // replaced by a malicious one.
+    auto small = load_scenario(path_of("small-arena.json"));
+    auto mal = load_scenario(path_of("small-arena-malicious.json"));
+    ASSERT_TRUE(small) << small.error().message;
+    ASSERT_TRUE(mal) << mal.error().message;
+    EXPECT_EQ(mal->robots.high_drift + 1, small->robots.high_drift);
+    EXPECT_EQ(mal->robots.malicious, 1u);
+    mal->name = small->name;
+    mal->description = small->description;
+    mal->robots.high_drift = small->robots.high_drift;
+    mal->robots.malicious = small->robots.malicious;
+    EXPECT_EQ(to_json(*mal), to_json(*small));
+}
+
 TEST(ScenarioTest, RobotIdsAreAssignedByType) {
     auto s = load_scenario(path_of("small-arena-malicious.json"));
     ASSERT_TRUE(s);
