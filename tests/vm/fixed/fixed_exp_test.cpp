@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <iostream>
 #include <limits>
+#include <optional>
 
 #include "tests/vm/fixed/fixed_test_util.hpp"
 #include "vm/fixed/exp.hpp"
@@ -182,6 +185,98 @@ TYPED_TEST(FixedExpTest, PositiveArgumentsUpToOverflow) {
     EXPECT_GT(overflowed, 0u);
     EXPECT_EQ(exp(X::from_raw(top_raw + (int64_t{1} << (F - 8)))).error(), FixedError::overflow);
 }
+
+TYPED_TEST(FixedExpTest, TableGivesTheSeriesBitsOrDefers) {
+    // The fast path for x <= 0 must return exactly the reference series' bits wherever it answers, answer on
+    // almost every input and defer near rounding ties (counted, so the fall-back is exercised too).
+    constexpr int F = TypeParam::value;
+    using X = Fixed<F>;
+    using namespace detail::exp_impl;
+    const int64_t low = std::max(underflow_raw<F>(), std::numeric_limits<int64_t>::min() + 1);
+    uint64_t answered = 0, deferred = 0;
+    auto check = [&](int64_t xr) -> ::testing::AssertionResult {
+        const std::optional<wide::u128> fast = exp_table_raw<F>(xr);
+        const FixedResult<F> ref = exp_series<F>(X::from_raw(xr));
+        if (!ref) return ::testing::AssertionFailure() << "series failed at raw " << xr;
+        if (!fast) {
+            ++deferred;
+        } else {
+            ++answered;
+            if (*fast != static_cast<wide::u128>(ref->raw()))
+                return ::testing::AssertionFailure()
+                       << "table " << static_cast<uint64_t>(*fast) << " != series " << ref->raw() << " at raw " << xr;
+        }
+        const FixedResult<F> got = exp(X::from_raw(xr));
+        if (!got || *got != *ref) return ::testing::AssertionFailure() << "exp differs from the series at raw " << xr;
+        return ::testing::AssertionSuccess();
+    };
+    const uint64_t n = F == 48 ? 1'000'000 : 200'000;
+    const int64_t step = -(low / static_cast<int64_t>(n));
+    for (uint64_t i = 0; i <= n; ++i) ASSERT_TRUE(check(-static_cast<int64_t>(i) * step));
+    SplitMix64 rng(0x746162 ^ F);
+    for (uint64_t i = 0; i < n; ++i) ASSERT_TRUE(check(rng.uniform(low, 0)));
+    // Consecutive raw values around every table boundary (multiples of ln2/64) near 0 and near the cut-off.
+    const long double step64 = std::log(2.0L) / 64;
+    for (int64_t k = 0; k <= 64 * (F + 2); k += (k < 256 ? 1 : 61)) {
+        const int64_t centre = -static_cast<int64_t>(std::ldexp(static_cast<long double>(k) * step64, F));
+        for (int64_t d = -40; d <= 40; ++d) {
+            const int64_t xr = centre + d;
+            if (xr <= 0 && xr >= low) {
+                ASSERT_TRUE(check(xr));
+            }
+        }
+    }
+    // Tiny arguments and the two ends.
+    for (int64_t xr = -1; xr >= -(int64_t{1} << 30); xr = xr * 3 / 2 - 1) ASSERT_TRUE(check(xr));
+    ASSERT_TRUE(check(0));
+    ASSERT_TRUE(check(low));
+    std::cout << "[ measured ] exp F=" << F << " table: " << answered << " answered bit-identically, " << deferred
+              << " deferred to the series\n";
+    // Up to F = 48 the table decides all but the near-tie points; F = 56 and 60 keep fewer than 8 spare bits
+    // of m in their top binades and defer there.
+    if (F <= 48) {
+        EXPECT_GT(answered, 99 * (answered + deferred) / 100);
+    } else {
+        EXPECT_GT(answered, (answered + deferred) / 2);
+    }
+    if (F == 48) {
+        EXPECT_GT(deferred, 0u);  // s = 15 at the top binade: about 1 in 1000 points is near a tie
+    }
+}
+
+#if defined(SWARM_HAVE_QUADMATH)
+TEST(FixedExpTest, TableValueIsWithinItsErrorBound) {
+    // exp_table_value's m against __float128 (113-bit mantissa, so about 2^-48 units of m): the derivation in
+    // vm/fixed/exp.hpp bounds |m - exact| below 3.75 units; the tie margin assumes kTableErrorUnits = 4.
+    using namespace detail::exp_impl;
+    constexpr int F = 48;
+    const int64_t low = underflow_raw<F>();
+    SplitMix64 rng(0x626e64);
+    __float128 worst = 0;
+    int64_t worst_x = 0;
+    auto check = [&](int64_t xr) {
+        const std::optional<TableValue> v = exp_table_value<F>(xr);
+        ASSERT_TRUE(v) << xr;
+        const __float128 exact = ldexpq(expq(ldexpq(static_cast<__float128>(xr), -F)), F + v->s);
+        const __float128 err = fabsq(static_cast<__float128>(v->m) - exact);
+        if (err > worst) {
+            worst = err;
+            worst_x = xr;
+        }
+    };
+    for (int i = 0; i < 300'000; ++i) check(rng.uniform(low, 0));
+    // Just below each table boundary, where r is largest and the series omits the most.
+    for (int64_t k = 1; k <= 64 * 50; ++k) {
+        const int64_t edge = -static_cast<int64_t>(std::ldexp(static_cast<long double>(k) * std::log(2.0L) / 64, F));
+        if (edge - 2 < low) break;
+        check(edge - 1);
+        check(edge - 2);
+    }
+    std::cout << "[ measured ] exp F=48 table value: max error " << static_cast<double>(worst) << " units of m (bound "
+              << kTableErrorUnits << ") at raw " << worst_x << "\n";
+    EXPECT_LT(worst, static_cast<__float128>(kTableErrorUnits));
+}
+#endif
 
 TEST(FixedExpTest, MonotoneOnTheContractRange) {
     // A correctly rounded increasing function is non-decreasing on the grid: check on consecutive raw values

@@ -8,6 +8,8 @@
 // 128-bit, <= 0.51 ulp for every x).
 #include <benchmark/benchmark.h>
 
+#include <array>
+
 #include "tests/vm/native/evm_asm.hpp"
 #include "tests/vm/native/test_host.hpp"
 #include "vm/evm/vm.hpp"
@@ -173,6 +175,26 @@ void BM_Exp_CppOnly(benchmark::State& s) {
     }
 }
 
+/// exp at x <= 0 (the RBF kernel's range, the table-driven path) and the reference series it defers to near
+/// rounding ties, over 64 arguments spread on [-34, 0].
+template <class Exp>
+void exp_nonpositive(benchmark::State& s, Exp fn) {
+    std::array<Fixed48, 64> xs{};
+    for (size_t i = 0; i < xs.size(); ++i)
+        xs[i] = Fixed48::from_raw(-static_cast<int64_t>(i) * (int64_t{34} << 48) / 63);
+    size_t i = 0;
+    for (auto _ : s) {
+        auto e = fn(xs[i++ & 63]);
+        benchmark::DoNotOptimize(e);
+    }
+}
+void BM_Exp_NonPositive_CppOnly(benchmark::State& s) {
+    exp_nonpositive(s, [](Fixed48 x) { return vm::exp(x); });
+}
+void BM_Exp_NonPositive_SeriesOnly(benchmark::State& s) {
+    exp_nonpositive(s, [](Fixed48 x) { return vm::detail::exp_impl::exp_series<48>(x); });
+}
+
 /// The other fixed-point operations gas.hpp prices, as bare C++.
 template <class Op>
 void fixed_op(benchmark::State& s, Op op) {
@@ -202,6 +224,8 @@ BENCHMARK(BM_StorageWrite_Evm);
 BENCHMARK(BM_Exp_Native);
 BENCHMARK(BM_Exp_Evm);
 BENCHMARK(BM_Exp_CppOnly);
+BENCHMARK(BM_Exp_NonPositive_CppOnly);
+BENCHMARK(BM_Exp_NonPositive_SeriesOnly);
 BENCHMARK(BM_Fixed_Mul_CppOnly);
 BENCHMARK(BM_Fixed_Div_CppOnly);
 BENCHMARK(BM_Fixed_Sqrt_CppOnly);
