@@ -187,7 +187,7 @@ constexpr std::optional<u128> exp_table_raw(int64_t xr) noexcept {
     const u128 half = u128{1} << (v->s - 1);
     const u128 low = v->m & ((u128{1} << v->s) - 1);
     if (low + kTieMarginUnits >= half && low <= half + kTieMarginUnits) return std::nullopt;
-    return (v->m + half) >> v->s;
+    return detail::round_shr_mag(v->m, static_cast<unsigned>(v->s));
 }
 
 /// exp(x) by the reference series, for underflow_raw<F>() <= raw x < overflow_raw<F>().
@@ -211,7 +211,7 @@ constexpr FixedResult<F> exp_series(Fixed<F> x) noexcept {
     return detail::from_sign_magnitude<F>(false, out);
 }
 
-/// exp(x) for x in the same range, by the table where it decides and by the series otherwise; nullopt-free.
+/// exp(x) for x in the same range: by the table where it decides (x <= 0, away from ties), else by the series.
 template <int F>
 constexpr FixedResult<F> exp_in_range(Fixed<F> x) noexcept {
     if (x.raw() <= 0) {
