@@ -223,6 +223,72 @@ def nearest_error(lifetimes, tick, x, y):
     return best
 
 
+class Ticks:
+    """One robot's ticks.csv, reduced to what the analyses read, as numpy columns: the tick, whether the robot was
+    in Scout, its two Q-values, its balance and its pose error (EKF estimate against the simulator's sampled true
+    position, NaN between samples). A 1200 s run of 15 robots has 180,000 tick rows: kept as one dict per row, the
+    200 runs of fig12 outgrew 24 GB of memory; as columns their analysis peaks at 1.7 GB."""
+
+    __slots__ = ("tick", "scout", "q_landmark", "q_free_space", "balance", "pose_error_m")
+
+    def __init__(self, tick, scout, q_landmark, q_free_space, balance, pose_error_m):
+        self.tick = np.asarray(tick, dtype=np.int64)
+        self.scout = np.asarray(scout, dtype=bool)
+        self.q_landmark = np.asarray(q_landmark, dtype=float)
+        self.q_free_space = np.asarray(q_free_space, dtype=float)
+        self.balance = np.asarray(balance, dtype=float)
+        self.pose_error_m = np.asarray(pose_error_m, dtype=float)
+
+    def __len__(self):
+        return len(self.tick)
+
+    def column(self, name):
+        return getattr(self, name)
+
+    @classmethod
+    def from_rows(cls, rows, truth=lambda tick: None):
+        """From ticks.csv rows (dicts of strings); truth(tick) is the true (x, y) at a sampled tick, else None."""
+        rows = list(rows)
+        header = list(rows[0].keys()) if rows else ["tick", "state", "q_landmark", "q_free_space"]
+        return cls._parse(header, ([row.get(k, "nan") for k in header] for row in rows), truth, "ticks")
+
+    @classmethod
+    def from_csv(cls, path, truth):
+        with open(path, newline="") as f:
+            reader = csv.reader(f)
+            header = next(reader, None)
+            if header is None:
+                raise ExperimentError(f"{path}: empty")
+            return cls._parse(header, reader, truth, path)
+
+    @classmethod
+    def _parse(cls, header, records, truth, where):
+        missing = [k for k in ("tick", "state", "q_landmark", "q_free_space") if k not in header]
+        if missing:
+            raise ExperimentError(f"{where}: no column {missing[0]}")
+        it, ist, iql, iqf = (header.index(k) for k in ("tick", "state", "q_landmark", "q_free_space"))
+        ib = header.index("balance") if "balance" in header else None
+        ix = header.index("est_x_m") if "est_x_m" in header else None
+        iy = header.index("est_y_m") if "est_y_m" in header else None
+        tick, scout, ql, qf, bal, pe = [], [], [], [], [], []
+        for line, rec in enumerate(records, start=2):
+            try:
+                t = int(rec[it])
+                q = float(rec[iql]), float(rec[iqf])
+                b = float(rec[ib]) if ib is not None else math.nan
+                p = truth(t) if ix is not None else None
+                e = math.hypot(float(rec[ix]) - p[0], float(rec[iy]) - p[1]) if p else math.nan
+            except (IndexError, ValueError) as err:
+                raise ExperimentError(f"{where}: row {line}: {err}")
+            tick.append(t)
+            scout.append(rec[ist] == "scout")
+            ql.append(q[0])
+            qf.append(q[1])
+            bal.append(b)
+            pe.append(e)
+        return cls(tick, scout, ql, qf, bal, pe)
+
+
 def load_run(rdir, scenario):
     try:
         with open(os.path.join(rdir, "summary.json")) as f:
@@ -237,16 +303,11 @@ def load_run(rdir, scenario):
         r = robot_file(rdir, i, "reports")
         w = robot_file(rdir, i, "wmsr")
         if w:
-            run["wmsr"][i] = read_csv(w)
+            run["wmsr"][i] = last_exchange(read_csv(w))
         if t:
-            rows = read_csv(t)
             # The controller's frames carry no ground truth: its pose error is its EKF estimate against the
-            # simulator's sampled true position (NaN between samples).
-            for row in rows:
-                truth = poses.get((int(row["tick"]), i))
-                if truth is not None:
-                    row["pose_error_m"] = math.hypot(float(row["est_x_m"]) - truth[0], float(row["est_y_m"]) - truth[1])
-            run["ticks"][i] = rows
+            # simulator's sampled true position.
+            run["ticks"][i] = Ticks.from_csv(t, lambda tick, i=i: poses.get((tick, i)))
         if r:
             run["reports"][i] = read_csv(r)
     t = scenario.get("time", {})
@@ -286,14 +347,12 @@ def greedy_selection(run):
     bandit's greedy arm, argmax Q at that tick, was landmark localization; ties are left out. This is the
     choice without epsilon's random picks (an epsilon-greedy robot follows it with probability 1 - epsilon / 2)."""
     counts = {}
-    for i, rows in run["ticks"].items():
+    for i, t in run["ticks"].items():
         c = counts.setdefault(run["types"][i], [0, 0])
-        for prev, row in zip(rows, rows[1:]):
-            if prev["state"] != "scout" or row["state"] == "scout":
-                continue
-            ql, qf = float(prev["q_landmark"]), float(prev["q_free_space"])
-            if ql != qf:
-                c[0 if ql > qf else 1] += 1
+        choice = np.nonzero(t.scout[:-1] & ~t.scout[1:])[0]
+        ql, qf = t.q_landmark[choice], t.q_free_space[choice]
+        c[0] += int(np.count_nonzero(ql > qf))
+        c[1] += int(np.count_nonzero(ql < qf))
     return landmark_shares(counts)
 
 
@@ -305,13 +364,11 @@ def series_by_type(run, column, every=50):
         if not ids:
             continue
         n = min(len(run["ticks"][i]) for i in ids)
-        ticks, values = [], []
-        for j in range(0, n, every):
-            vals = [float(run["ticks"][i][j][column]) for i in ids]
-            vals = [v for v in vals if math.isfinite(v)]
-            ticks.append(int(run["ticks"][ids[0]][j]["tick"]))
-            values.append(sum(vals) / len(vals) if vals else float("nan"))
-        out[kind] = (np.array(ticks), np.array(values))
+        m = np.array([run["ticks"][i].column(column)[:n:every] for i in ids])
+        counts = np.isfinite(m).sum(axis=0)
+        sums = np.where(np.isfinite(m), m, 0.0).sum(axis=0)
+        values = np.divide(sums, counts, out=np.full(sums.shape, np.nan), where=counts > 0)
+        out[kind] = (run["ticks"][ids[0]].tick[:n:every], values)
     return out
 
 
@@ -330,13 +387,19 @@ def wmsr_errors(run):
     last exchange to the nearest true landmark, in robot order."""
     out = []
     for i, rows in sorted(run["wmsr"].items()):
-        if run["types"][i] == "malicious" or not rows:
+        if run["types"][i] == "malicious":
             continue
-        last = max(int(r["tick"]) for r in rows)
         for r in rows:
-            if int(r["tick"]) == last:
-                out.append(nearest_error(run["lifetimes"], last, float(r["merged_x_m"]), float(r["merged_y_m"])))
+            out.append(nearest_error(run["lifetimes"], int(r["tick"]), float(r["merged_x_m"]), float(r["merged_y_m"])))
     return out
+
+
+def last_exchange(rows):
+    """The rows of a robot's wmsr.csv at its last exchange (its merged map then); [] without any."""
+    if not rows:
+        return []
+    last = max(int(r["tick"]) for r in rows)
+    return [r for r in rows if int(r["tick"]) == last]
 
 
 def discovery_times(run):
@@ -367,16 +430,21 @@ def final_balance_share(run, kind):
     """The final balance of robots of `kind` as a share of their initial balance (mean over those robots)."""
     shares = []
     for i, k in enumerate(run["types"]):
-        rows = run["ticks"].get(i)
-        if k != kind or not rows:
+        t = run["ticks"].get(i)
+        if k != kind or t is None:
             continue
-        values = [float(r["balance"]) for r in rows if math.isfinite(float(r["balance"]))]
-        if values and values[0] > 0:
-            shares.append(values[-1] / values[0])
+        values = t.balance[np.isfinite(t.balance)]
+        if values.size and values[0] > 0:
+            shares.append(float(values[-1] / values[0]))
     return sum(shares) / len(shares) if shares else float("nan")
 
 
 # ---- aggregation ------------------------------------------------------------------------------------------------
+
+def nanmean(a):
+    """np.nanmean(a), NaN without numpy's warning when a holds no number."""
+    return float(np.nanmean(a)) if np.any(np.isfinite(a)) else float("nan")
+
 
 def stats(values):
     v = np.array([x for x in values if math.isfinite(x)], dtype=float)
@@ -403,6 +471,7 @@ def analyse(exp, out, reps):
     import matplotlib.pyplot as plt
 
     runs = {}
+    total, loaded, start = len(exp["variants"]) * reps, 0, time.monotonic()
     for v in exp["variants"]:
         runs[v["name"]] = []
         scenario = merge_patch(exp["_scenario"], v.get("overrides", {}))
@@ -410,6 +479,10 @@ def analyse(exp, out, reps):
             rdir = os.path.join(out, "runs", v["name"], f"rep-{r:02d}")
             if os.path.exists(os.path.join(rdir, "summary.json")):
                 runs[v["name"]].append(load_run(rdir, scenario))
+            loaded += 1
+            sys.stderr.write(f"\ranalysing: [{loaded}/{total}] runs read, {time.monotonic() - start:.0f} s   ")
+            sys.stderr.flush()
+    sys.stderr.write("\n")
     results = {"experiment": exp["name"], "reps": reps, "variants": {}}
     for name, rs in runs.items():
         res = {"runs": len(rs)}
@@ -427,8 +500,8 @@ def analyse(exp, out, reps):
                                               for e in errs])
             res["error_all_m"] = stats([float(np.mean(e)) if e else float("nan") for e in errs])
         if "pose_error" in exp["analyses"]:
-            res["pose_error_m"] = {k: stats([float(np.nanmean([float(row["pose_error_m"]) for i, rows in r["ticks"].items()
-                                                                if r["types"][i] == k for row in rows]))
+            res["pose_error_m"] = {k: stats([nanmean(np.concatenate([t.pose_error_m for i, t in r["ticks"].items()
+                                                                      if r["types"][i] == k] or [np.array([])]))
                                              for r in rs])
                                    for k in sorted({t for r in rs for t in r["types"]})}
         if "balances" in exp["analyses"]:

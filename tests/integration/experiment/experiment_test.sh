@@ -38,16 +38,36 @@ import importlib.util, sys
 spec = importlib.util.spec_from_file_location("experiment", sys.argv[1])
 m = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(m)
+def table(rows):
+    return m.Ticks.from_rows({"tick": str(t), "state": s, "q_landmark": str(ql), "q_free_space": str(qf)}
+                             for t, (s, ql, qf) in enumerate(rows))
 def row(state, ql, qf):
-    return {"state": state, "q_landmark": str(ql), "q_free_space": str(qf)}
+    return (state, ql, qf)
 ld = [row("scout", 1, 0), row("landmark_localization", 1, 0), row("report", 1, 0),
       row("scout", 2, 3), row("free_space_exploration", 2, 3),
       row("scout", 4, 3), row("scout", 4, 3), row("free_space_exploration", 4, 3),  # a random pick: still greedy L
       row("scout", 5, 5), row("landmark_localization", 5, 5)]                        # a tie: left out
 hd = [row("scout", -1, 2), row("landmark_localization", -1, 2)]
-got = m.greedy_selection({"ticks": {0: ld, 1: hd}, "types": ["low_drift", "high_drift"]})
+got = m.greedy_selection({"ticks": {0: table(ld), 1: table(hd)}, "types": ["low_drift", "high_drift"]})
 assert abs(got["low_drift"] - 2 / 3) < 1e-12 and got["high_drift"] == 0.0, got
 print("greedy share ok")
+
+# A truncated ticks.csv is an error that names the file and the row.
+import os, tempfile
+with tempfile.TemporaryDirectory() as d:
+    path = os.path.join(d, "ticks.csv")
+    with open(path, "w") as f:
+        f.write("tick,state,q_landmark,q_free_space,balance\n0,scout,15,15,100\n1,sco")
+    try:
+        m.Ticks.from_csv(path, lambda tick: None)
+        raise AssertionError("truncated ticks.csv accepted")
+    except m.ExperimentError as e:
+        assert path in str(e) and "row 3" in str(e), e
+    with open(path, "w") as f:
+        f.write("tick,state,q_landmark,q_free_space,balance\n0,scout,15,15,100\n1,report,15,9.5,90\n")
+    t = m.Ticks.from_csv(path, lambda tick: None)
+    assert len(t) == 2 and list(t.scout) == [True, False] and t.q_free_space[1] == 9.5 and t.balance[1] == 90, t
+print("ticks table ok")
 PY
 
 # Resuming: a second call finds every summary.json and runs nothing.
