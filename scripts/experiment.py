@@ -268,8 +268,9 @@ class Ticks:
             raise ExperimentError(f"{where}: no column {missing[0]}")
         it, ist, iql, iqf = (header.index(k) for k in ("tick", "state", "q_landmark", "q_free_space"))
         ib = header.index("balance") if "balance" in header else None
-        ix = header.index("est_x_m") if "est_x_m" in header else None
-        iy = header.index("est_y_m") if "est_y_m" in header else None
+        has_estimate = "est_x_m" in header and "est_y_m" in header
+        ix = header.index("est_x_m") if has_estimate else None
+        iy = header.index("est_y_m") if has_estimate else None
         tick, scout, ql, qf, bal, pe = [], [], [], [], [], []
         for line, rec in enumerate(records, start=2):
             try:
@@ -384,7 +385,7 @@ def consensus_errors(run):
 
 def wmsr_errors(run):
     """W-MSR baseline: for every non-malicious robot, the distance from each landmark of its merged map at its
-    last exchange to the nearest true landmark, in robot order."""
+    last exchange to the nearest true landmark, in robot order (run["wmsr"] holds only those rows: last_exchange)."""
     out = []
     for i, rows in sorted(run["wmsr"].items()):
         if run["types"][i] == "malicious":
