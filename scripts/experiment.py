@@ -242,9 +242,6 @@ class Ticks:
     def __len__(self):
         return len(self.tick)
 
-    def column(self, name):
-        return getattr(self, name)
-
     @classmethod
     def from_rows(cls, rows, truth=lambda tick: None):
         """From ticks.csv rows (dicts of strings); truth(tick) is the true (x, y) at a sampled tick, else None."""
@@ -365,7 +362,7 @@ def series_by_type(run, column, every=50):
         if not ids:
             continue
         n = min(len(run["ticks"][i]) for i in ids)
-        m = np.array([run["ticks"][i].column(column)[:n:every] for i in ids])
+        m = np.array([getattr(run["ticks"][i], column)[:n:every] for i in ids])
         counts = np.isfinite(m).sum(axis=0)
         sums = np.where(np.isfinite(m), m, 0.0).sum(axis=0)
         values = np.divide(sums, counts, out=np.full(sums.shape, np.nan), where=counts > 0)
