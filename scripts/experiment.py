@@ -380,6 +380,20 @@ def consensus_errors(run):
             for (t, x, y, e) in run["confirmations"]]
 
 
+def landmark_reports(run):
+    """Per robot type: its share of the run's landmark reports (first attempts) and the median distance of those
+    reports from the nearest true landmark (NaN without any), what a cluster's centre is made of."""
+    errors = {}
+    for i, rows in run["reports"].items():
+        e = errors.setdefault(run["types"][i], [])
+        for row in rows:
+            if row["task"] == "landmark" and int(row.get("attempt", 0) or 0) == 0:
+                e.append(nearest_error(run["lifetimes"], int(row["tick"]), int(row["x_um"]) / 1e6, int(row["y_um"]) / 1e6))
+    total = sum(len(e) for e in errors.values())
+    share = {k: (len(e) / total if total else float("nan")) for k, e in errors.items()}
+    return share, {k: (float(np.median(e)) if e else float("nan")) for k, e in errors.items()}
+
+
 def wmsr_errors(run):
     """W-MSR baseline: for every non-malicious robot, the distance from each landmark of its merged map at its
     last exchange to the nearest true landmark, in robot order (run["wmsr"] holds only those rows: last_exchange)."""
@@ -486,7 +500,7 @@ def analyse(exp, out, reps):
         res = {"runs": len(rs)}
         if "task_selection" in exp["analyses"]:
             res["landmark_choice_share"] = stats_by_type([task_selection(r) for r in rs])
-            # After the first half of the run: the bandits have had time to learn (Q-values start at 0).
+            # After the first half of the run: the bandits have had time to learn.
             half = exp["_scenario"].get("time", {}).get("duration_ticks", 18000) // 2
             res["landmark_choice_share_second_half"] = stats_by_type([task_selection(r, half) for r in rs])
             res["landmark_greedy_share"] = stats_by_type([greedy_selection(r) for r in rs])
@@ -497,6 +511,10 @@ def analyse(exp, out, reps):
             res["error_after_nth_m"] = stats([float(np.mean(e[after:])) if len(e) > after else float("nan")
                                               for e in errs])
             res["error_all_m"] = stats([float(np.mean(e)) if e else float("nan") for e in errs])
+            if any(r["reports"] for r in rs):
+                lr = [landmark_reports(r) for r in rs]
+                res["landmark_report_share"] = stats_by_type([share for share, _ in lr])
+                res["landmark_report_error_m"] = stats_by_type([err for _, err in lr])
         if "pose_error" in exp["analyses"]:
             res["pose_error_m"] = {k: stats([nanmean(np.concatenate([t.pose_error_m for i, t in r["ticks"].items()
                                                                       if r["types"][i] == k] or [np.array([])]))
@@ -639,6 +657,44 @@ def comparisons(exp, results):
     return rows
 
 
+def differences(exp, results):
+    """Sentences for the report on where a measured figure differs from the paper's in size, and why."""
+    notes, ts = [], exp["paper"].get("task_selection")
+    share = results["variants"].get(ts["variant"], {}).get("landmark_choice_share") if ts else None
+    if share:
+        epsilon = exp["_scenario"].get("controller", {}).get("epsilon", 0.3)
+        bound = 1 - epsilon / 2
+        ld, hd = share.get("low_drift"), share.get("high_drift")
+        measured = ([f"low-drift robots {ld['mean']:.1%} landmark localization"] if ld else []) + \
+                   ([f"high-drift robots {1 - hd['mean']:.1%} free space"] if hd else [])
+        paper = (ts["low_drift_landmark"], ts["high_drift_free_space"])
+        if measured and max(paper) > bound:
+            notes.append(
+                f"Task choice: the paper's {paper[0]:.1%} and {paper[1]:.1%} lie above {bound:.0%}, the most an "
+                f"epsilon-greedy robot with epsilon = {epsilon:g} (paper V-A) can give its greedy arm when exploring "
+                "picks either task with probability 1/2. So the paper cannot be counting what is counted here, every "
+                f"task choice (the first attempt of each report): {' and '.join(measured)}. "
+                "The rows 'as if epsilon were 0' count the arm with the larger Q at each choice.")
+    ce, v = exp["paper"].get("consensus_error"), results["variants"]
+    if ce and "better" in ce and ce["better"] in v and ce["worse"] in v:
+        b, w = v[ce["better"]], v[ce["worse"]]
+        if b.get("error_after_nth_m", {}).get("n") and w.get("error_after_nth_m", {}).get("n"):
+            red = 1 - b["error_after_nth_m"]["mean"] / w["error_after_nth_m"]["mean"]
+            share, err = b.get("landmark_report_share", {}), b.get("landmark_report_error_m", {})
+            wshare = w.get("landmark_report_share", {})
+            if red > ce["reduction"] + 0.1 and all(k in d for d in (share, err, wshare)
+                                                   for k in ("low_drift", "high_drift")):
+                notes.append(
+                    f"Error: {red:.1%} lower, against the paper's {ce['reduction']:.1%}. A cluster's centre is the "
+                    "deposit-weighted mean of its reports (eq. 5). Here a high-drift robot's landmark report lies "
+                    f"{1000 * err['high_drift']['mean']:.2g} mm from the landmark (median, mean over runs), a "
+                    f"low-drift robot's {1000 * err['low_drift']['mean']:.2g} mm, and high-drift robots make "
+                    f"{wshare['high_drift']['mean']:.0%} of the landmark reports under {ce['worse']} against "
+                    f"{share['high_drift']['mean']:.0%} under {ce['better']}. The paper gives neither its robots' "
+                    "report errors nor these shares, so the size of the gain cannot be checked against it.")
+    return notes
+
+
 def write_report(exp, out, results, plots):
     lines = [f"# Experiment {exp['name']}", "", exp.get("description", ""), "",
              f"{results['reps']} repetitions per variant; figures are mean ± standard deviation over repetitions.", "",
@@ -648,6 +704,9 @@ def write_report(exp, out, results, plots):
         lines.append(f"| {r[0]} | {r[1]} | {r[2]} | {r[3]} |")
     if not rows:
         lines.append("| (no comparable figures: see results.json) | | | |")
+    notes = differences(exp, results)
+    if notes:
+        lines += ["", "## Where it differs from the paper", ""] + [f"- {n}" for n in notes]
     lines += ["", "## Per variant", ""]
     for name, res in results["variants"].items():
         lines.append(f"- **{name}** ({res['runs']} runs): " + json.dumps({k: v for k, v in res.items() if k != "runs"}))

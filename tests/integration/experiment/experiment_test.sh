@@ -30,6 +30,7 @@ for v in ("H", "M"):
 print("results ok")
 PY
 grep -q '^| measure | paper | measured |' "$out/exp/report.md" || { echo "report.md has no comparison table"; exit 1; }
+grep -q '^## Where it differs from the paper' "$out/exp/report.md" || { echo "report.md does not say where it differs"; exit 1; }
 
 # The greedy-arm share: a choice counts for the arm with the larger Q on the last Scout tick before it; ties
 # are left out.
@@ -68,6 +69,37 @@ with tempfile.TemporaryDirectory() as d:
     t = m.Ticks.from_csv(path, lambda tick: None)
     assert len(t) == 2 and list(t.scout) == [True, False] and t.q_free_space[1] == 9.5 and t.balance[1] == 90, t
 print("ticks table ok")
+
+# Landmark reports per type: share of the run's landmark reports and median distance to the nearest landmark.
+def rep(task, x_um, attempt=0):
+    return {"tick": "5", "task": task, "chosen_task": task, "attempt": str(attempt), "x_um": str(x_um), "y_um": "0"}
+run = {"types": ["low_drift", "high_drift"], "lifetimes": [(0, 0, 0.0, 0.0, 0, None)],
+       "reports": {0: [rep("landmark", 1000), rep("landmark", 3000), rep("free_space", 500000)],
+                   1: [rep("landmark", 8000), rep("landmark", 9000, attempt=1)]}}
+share, err = m.landmark_reports(run)
+assert abs(share["low_drift"] - 2 / 3) < 1e-12 and abs(share["high_drift"] - 1 / 3) < 1e-12, share
+assert abs(err["low_drift"] - 0.002) < 1e-12 and abs(err["high_drift"] - 0.008) < 1e-12, err
+print("landmark reports ok")
+
+# The report explains a task share the paper gives above epsilon-greedy's bound, and not one below it.
+def exp_with(paper_share):
+    return {"_scenario": {"controller": {"epsilon": 0.3}},
+            "paper": {"task_selection": {"variant": "H", "low_drift_landmark": paper_share,
+                                         "high_drift_free_space": paper_share}}}
+res = {"variants": {"H": {"landmark_choice_share": {"low_drift": {"mean": 0.81}, "high_drift": {"mean": 0.2}}}}}
+notes = m.differences(exp_with(0.895), res)
+assert len(notes) == 1 and "above 85%" in notes[0] and "81.0%" in notes[0] and "80.0% free space" in notes[0], notes
+assert m.differences(exp_with(0.8), res) == [], m.differences(exp_with(0.8), res)
+# ... and an error reduction well above the paper's with who made the landmark reports and how far off they were.
+ce_exp = {"_scenario": {}, "paper": {"consensus_error": {"better": "H", "worse": "M", "reduction": 0.327}}}
+def variant(err, hd_share):
+    return {"error_after_nth_m": {"n": 20, "mean": err},
+            "landmark_report_share": {"low_drift": {"mean": 1 - hd_share}, "high_drift": {"mean": hd_share}},
+            "landmark_report_error_m": {"low_drift": {"mean": 0.0005}, "high_drift": {"mean": 0.007}}}
+notes = m.differences(ce_exp, {"variants": {"H": variant(0.0005, 0.08), "M": variant(0.002, 0.33)}})
+assert len(notes) == 1 and "75.0% lower" in notes[0] and "7 mm" in notes[0] and "33% of the landmark reports under M" in notes[0], notes
+assert m.differences(ce_exp, {"variants": {"H": variant(0.0013, 0.08), "M": variant(0.002, 0.33)}}) == []
+print("differences ok")
 PY
 
 # Resuming: a second call finds every summary.json and runs nothing.
