@@ -692,6 +692,30 @@ def differences(exp, results):
                     f"{wshare['high_drift']['mean']:.0%} of the landmark reports under {ce['worse']} against "
                     f"{share['high_drift']['mean']:.0%} under {ce['better']}. The paper gives neither its robots' "
                     "report errors nor these shares, so the size of the gain cannot be checked against it.")
+    d = exp["paper"].get("discovery")
+    if d and d["better"] in v and d["worse"] in v:
+        larger = []
+        for key, label, target in (("time_to_discovery_s", "discovery", d["discovery_reduction"]),
+                                   ("time_to_confirmation_s", "confirmation", d["confirmation_reduction"])):
+            b, w = v[d["better"]].get(key), v[d["worse"]].get(key)
+            if b and w and b.get("n") and w.get("n") and 1 - b["mean"] / w["mean"] > target + 0.05:
+                larger.append(f"{label} {1 - b['mean'] / w['mean']:.1%} sooner against the paper's {target:.1%}")
+        if larger:
+            notes.append(
+                f"{d['better']} against {d['worse']}: {' and '.join(larger)}. How much sooner a search finds and "
+                "confirms the landmarks than the baseline depends on the arena's size and layout, the robots' speeds "
+                "and the random walk's turns, which the paper does not give (this experiment's scenario file has "
+                "ours), so the size of the gain cannot be checked against it; its direction can.")
+    for name, res in v.items():
+        for key, label in (("time_to_discovery_s", "discovered"), ("time_to_confirmation_s", "confirmed")):
+            n = res.get(key, {}).get("n")
+            if n is not None and n < res["runs"]:
+                notes.append(f"{name}: all landmarks {label} in {n} of {res['runs']} runs; its time is the mean of "
+                             "those runs, so it leaves out the slowest.")
+        n = res.get("error_all_m", {}).get("n")
+        if n is not None and n < res["runs"]:
+            notes.append(f"{name}: {n} of {res['runs']} runs ended with a landmark to measure (confirmed on chain, or "
+                         "merged by W-MSR); its error is the mean over those.")
     return notes
 
 

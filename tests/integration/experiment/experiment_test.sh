@@ -99,6 +99,19 @@ def variant(err, hd_share):
 notes = m.differences(ce_exp, {"variants": {"H": variant(0.0005, 0.08), "M": variant(0.002, 0.33)}})
 assert len(notes) == 1 and "75.0% lower" in notes[0] and "7 mm" in notes[0] and "33% of the landmark reports under M" in notes[0], notes
 assert m.differences(ce_exp, {"variants": {"H": variant(0.0013, 0.08), "M": variant(0.002, 0.33)}}) == []
+# ... a navigation gain well above the paper's, and variants whose times or errors leave runs out.
+d_exp = {"_scenario": {}, "paper": {"discovery": {"better": "grf", "worse": "random", "discovery_reduction": 0.313,
+                                                  "confirmation_reduction": 0.232}}}
+def timed(disc, conf, n_conf, runs=20):
+    return {"runs": runs, "time_to_discovery_s": {"n": runs, "mean": disc},
+            "time_to_confirmation_s": {"n": n_conf, "mean": conf}, "error_all_m": {"n": runs, "mean": 0.001}}
+notes = m.differences(d_exp, {"variants": {"grf": timed(108, 153, 20), "random": timed(182, 220, 20)}})
+assert len(notes) == 1 and "discovery 40.7% sooner" in notes[0] and "confirmation 30.5% sooner" in notes[0], notes
+notes = m.differences(d_exp, {"variants": {"grf": timed(170, 210, 20), "random": timed(182, 220, 20),
+                                           "grf-3m": {**timed(500, 600, 9), "error_all_m": {"n": 15}}}})
+assert notes == ["grf-3m: all landmarks confirmed in 9 of 20 runs; its time is the mean of those runs, so it leaves "
+                 "out the slowest.", "grf-3m: 15 of 20 runs ended with a landmark to measure (confirmed on chain, or "
+                 "merged by W-MSR); its error is the mean over those."], notes
 print("differences ok")
 PY
 
