@@ -730,7 +730,7 @@ def write_report(exp, out, results, plots):
         lines.append("| (no comparable figures: see results.json) | | | |")
     notes = differences(exp, results)
     if notes:
-        lines += ["", "## Where it differs from the paper", ""] + [f"- {n}" for n in notes]
+        lines += ["", "## Where it differs from the paper, and what a figure leaves out", ""] + [f"- {n}" for n in notes]
     lines += ["", "## Per variant", ""]
     for name, res in results["variants"].items():
         lines.append(f"- **{name}** ({res['runs']} runs): " + json.dumps({k: v for k, v in res.items() if k != "runs"}))

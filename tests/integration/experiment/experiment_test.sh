@@ -30,7 +30,7 @@ for v in ("H", "M"):
 print("results ok")
 PY
 grep -q '^| measure | paper | measured |' "$out/exp/report.md" || { echo "report.md has no comparison table"; exit 1; }
-grep -q '^## Where it differs from the paper' "$out/exp/report.md" || { echo "report.md does not say where it differs"; exit 1; }
+grep -q '^## Where it differs from the paper, and what a figure leaves out' "$out/exp/report.md" || { echo "report.md does not say where it differs"; exit 1; }
 
 # The greedy-arm share: a choice counts for the arm with the larger Q on the last Scout tick before it; ties
 # are left out.
