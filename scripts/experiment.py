@@ -596,6 +596,18 @@ def fmt(s, scale=1.0, unit=""):
     return f"{s['mean'] * scale:.3g}{unit} ± {s['std'] * scale:.2g} (n={s['n']})"
 
 
+def reduction(better, worse):
+    """1 - better/worse of two stats' means, or None unless both have runs."""
+    if not (better and worse and better.get("n") and worse.get("n")):
+        return None
+    return 1 - better["mean"] / worse["mean"]
+
+
+# (results key, label, the paper's reduction in the experiment's "discovery" entry)
+DISCOVERY_MEASURES = (("time_to_discovery_s", "discovery", "discovery_reduction"),
+                      ("time_to_confirmation_s", "confirmation", "confirmation_reduction"))
+
+
 def comparisons(exp, results):
     """Rows (what, paper, measured, verdict) for the report."""
     rows, v, paper = [], results["variants"], exp["paper"]
@@ -618,8 +630,8 @@ def comparisons(exp, results):
     ce = paper.get("consensus_error")
     if ce and "better" in ce and ce["better"] in v and ce["worse"] in v:
         b, w = v[ce["better"]].get("error_after_nth_m"), v[ce["worse"]].get("error_after_nth_m")
-        if b and w and b["n"] and w["n"]:
-            red = 1 - b["mean"] / w["mean"]
+        red = reduction(b, w)
+        if red is not None:
             rows.append((f"error after the {ce['after_confirmation']}th confirmation, {ce['better']} vs {ce['worse']}",
                          f"{ce['reduction']:.1%} lower", f"{red:.1%} lower ({fmt(b, 100, ' cm')} vs {fmt(w, 100, ' cm')})",
                          "agrees" if red >= 0.2 else "differs"))
@@ -637,12 +649,11 @@ def comparisons(exp, results):
                          "agrees" if s["mean"] < md["final_share_below"] else "differs"))
     d = paper.get("discovery")
     if d and d["better"] in v and d["worse"] in v:
-        for key, label, target in (("time_to_discovery_s", "time to discovery", d["discovery_reduction"]),
-                                   ("time_to_confirmation_s", "time to confirmation", d["confirmation_reduction"])):
+        for key, label, target_key in DISCOVERY_MEASURES:
             b, w = v[d["better"]].get(key), v[d["worse"]].get(key)
-            if b and w and b["n"] and w["n"]:
-                red = 1 - b["mean"] / w["mean"]
-                rows.append((f"{label}, {d['better']} vs {d['worse']}", f"{target:.1%} shorter",
+            red, target = reduction(b, w), d[target_key]
+            if red is not None:
+                rows.append((f"time to {label}, {d['better']} vs {d['worse']}", f"{target:.1%} shorter",
                              f"{red:.1%} shorter ({fmt(b, 1, ' s')} vs {fmt(w, 1, ' s')})",
                              "agrees" if red > 0 else "differs"))
     pairs = paper.get("consensus_error_pairs")
@@ -657,56 +668,73 @@ def comparisons(exp, results):
     return rows
 
 
-def differences(exp, results):
-    """Sentences for the report on where a measured figure differs from the paper's in size, and why."""
-    notes, ts = [], exp["paper"].get("task_selection")
+def task_choice_note(exp, results):
+    """Why the task shares differ from the paper's: its figures exceed what epsilon-greedy allows."""
+    ts = exp["paper"].get("task_selection")
     share = results["variants"].get(ts["variant"], {}).get("landmark_choice_share") if ts else None
-    if share:
-        epsilon = exp["_scenario"].get("controller", {}).get("epsilon", 0.3)
-        bound = 1 - epsilon / 2
-        ld, hd = share.get("low_drift"), share.get("high_drift")
-        measured = ([f"low-drift robots {ld['mean']:.1%} landmark localization"] if ld else []) + \
-                   ([f"high-drift robots {1 - hd['mean']:.1%} free space"] if hd else [])
-        paper = (ts["low_drift_landmark"], ts["high_drift_free_space"])
-        if measured and max(paper) > bound:
-            notes.append(
-                f"Task choice: the paper's {paper[0]:.1%} and {paper[1]:.1%} lie above {bound:.0%}, the most an "
-                f"epsilon-greedy robot with epsilon = {epsilon:g} (paper V-A) can give its greedy arm when exploring "
-                "picks either task with probability 1/2. So the paper cannot be counting what is counted here, every "
-                f"task choice (the first attempt of each report): {' and '.join(measured)}. "
-                "The rows 'as if epsilon were 0' count the arm with the larger Q at each choice.")
+    if not share:
+        return []
+    epsilon = exp["_scenario"].get("controller", {}).get("epsilon", 0.3)
+    bound = 1 - epsilon / 2
+    ld, hd = share.get("low_drift"), share.get("high_drift")
+    measured = []
+    if ld:
+        measured.append(f"low-drift robots {ld['mean']:.1%} landmark localization")
+    if hd:
+        measured.append(f"high-drift robots {1 - hd['mean']:.1%} free space")
+    paper = (ts["low_drift_landmark"], ts["high_drift_free_space"])
+    if not measured or max(paper) <= bound:
+        return []
+    return [f"Task choice: the paper's {paper[0]:.1%} and {paper[1]:.1%} lie above {bound:.0%}, the most an "
+            f"epsilon-greedy robot with epsilon = {epsilon:g} (paper V-A) can give its greedy arm when exploring "
+            "picks either task with probability 1/2. So the paper cannot be counting what is counted here, every "
+            f"task choice (the first attempt of each report): {' and '.join(measured)}. "
+            "The rows 'as if epsilon were 0' count the arm with the larger Q at each choice."]
+
+
+def error_note(exp, results):
+    """An error reduction well above the paper's, with who made the landmark reports and how far off they were."""
     ce, v = exp["paper"].get("consensus_error"), results["variants"]
-    if ce and "better" in ce and ce["better"] in v and ce["worse"] in v:
-        b, w = v[ce["better"]], v[ce["worse"]]
-        if b.get("error_after_nth_m", {}).get("n") and w.get("error_after_nth_m", {}).get("n"):
-            red = 1 - b["error_after_nth_m"]["mean"] / w["error_after_nth_m"]["mean"]
-            share, err = b.get("landmark_report_share", {}), b.get("landmark_report_error_m", {})
-            wshare = w.get("landmark_report_share", {})
-            if red > ce["reduction"] + 0.1 and all(k in d for d in (share, err, wshare)
-                                                   for k in ("low_drift", "high_drift")):
-                notes.append(
-                    f"Error: {red:.1%} lower, against the paper's {ce['reduction']:.1%}. A cluster's centre is the "
-                    "deposit-weighted mean of its reports (eq. 5). Here a high-drift robot's landmark report lies "
-                    f"{1000 * err['high_drift']['mean']:.2g} mm from the landmark (median, mean over runs), a "
-                    f"low-drift robot's {1000 * err['low_drift']['mean']:.2g} mm, and high-drift robots make "
-                    f"{wshare['high_drift']['mean']:.0%} of the landmark reports under {ce['worse']} against "
-                    f"{share['high_drift']['mean']:.0%} under {ce['better']}. The paper gives neither its robots' "
-                    "report errors nor these shares, so the size of the gain cannot be checked against it.")
-    d = exp["paper"].get("discovery")
-    if d and d["better"] in v and d["worse"] in v:
-        larger = []
-        for key, label, target in (("time_to_discovery_s", "discovery", d["discovery_reduction"]),
-                                   ("time_to_confirmation_s", "confirmation", d["confirmation_reduction"])):
-            b, w = v[d["better"]].get(key), v[d["worse"]].get(key)
-            if b and w and b.get("n") and w.get("n") and 1 - b["mean"] / w["mean"] > target + 0.05:
-                larger.append(f"{label} {1 - b['mean'] / w['mean']:.1%} sooner against the paper's {target:.1%}")
-        if larger:
-            notes.append(
-                f"{d['better']} against {d['worse']}: {' and '.join(larger)}. How much sooner a search finds and "
-                "confirms the landmarks than the baseline depends on the arena's size and layout, the robots' speeds "
-                "and the random walk's turns, which the paper does not give (this experiment's scenario file has "
-                "ours), so the size of the gain cannot be checked against it; its direction can.")
-    for name, res in v.items():
+    if not (ce and "better" in ce and ce["better"] in v and ce["worse"] in v):
+        return []
+    b, w = v[ce["better"]], v[ce["worse"]]
+    red = reduction(b.get("error_after_nth_m"), w.get("error_after_nth_m"))
+    share, err = b.get("landmark_report_share", {}), b.get("landmark_report_error_m", {})
+    wshare = w.get("landmark_report_share", {})
+    if red is None or red <= ce["reduction"] + 0.1 or not all(k in d for d in (share, err, wshare)
+                                                               for k in ("low_drift", "high_drift")):
+        return []
+    return [f"Error: {red:.1%} lower, against the paper's {ce['reduction']:.1%}. A cluster's centre is the "
+            "deposit-weighted mean of its reports (eq. 5). Here a high-drift robot's landmark report lies "
+            f"{1000 * err['high_drift']['mean']:.2g} mm from the landmark (median, mean over runs), a "
+            f"low-drift robot's {1000 * err['low_drift']['mean']:.2g} mm, and high-drift robots make "
+            f"{wshare['high_drift']['mean']:.0%} of the landmark reports under {ce['worse']} against "
+            f"{share['high_drift']['mean']:.0%} under {ce['better']}. The paper gives neither its robots' "
+            "report errors nor these shares, so the size of the gain cannot be checked against it."]
+
+
+def discovery_note(exp, results):
+    """A navigation gain well above the paper's: its size rests on arena parameters the paper does not give."""
+    d, v = exp["paper"].get("discovery"), results["variants"]
+    if not (d and d["better"] in v and d["worse"] in v):
+        return []
+    larger = []
+    for key, label, target_key in DISCOVERY_MEASURES:
+        red, target = reduction(v[d["better"]].get(key), v[d["worse"]].get(key)), d[target_key]
+        if red is not None and red > target + 0.05:
+            larger.append(f"{label} {red:.1%} sooner against the paper's {target:.1%}")
+    if not larger:
+        return []
+    return [f"{d['better']} against {d['worse']}: {' and '.join(larger)}. How much sooner a search finds and "
+            "confirms the landmarks than the baseline depends on the arena's size and layout, the robots' speeds "
+            "and the random walk's turns, which the paper does not give (this experiment's scenario file has "
+            "ours), so the size of the gain cannot be checked against it; its direction can."]
+
+
+def left_out_notes(results):
+    """Variants whose times or errors are means over only some of their runs."""
+    notes = []
+    for name, res in results["variants"].items():
         for key, label in (("time_to_discovery_s", "discovered"), ("time_to_confirmation_s", "confirmed")):
             n = res.get(key, {}).get("n")
             if n is not None and n < res["runs"]:
@@ -717,6 +745,13 @@ def differences(exp, results):
             notes.append(f"{name}: {n} of {res['runs']} runs ended with a landmark to measure (confirmed on chain, or "
                          "merged by W-MSR); its error is the mean over those.")
     return notes
+
+
+def differences(exp, results):
+    """Sentences for the report on where a measured figure differs from the paper's in size, and why, and on
+    what a figure leaves out."""
+    return (task_choice_note(exp, results) + error_note(exp, results) + discovery_note(exp, results)
+            + left_out_notes(results))
 
 
 def write_report(exp, out, results, plots):
