@@ -239,6 +239,7 @@ void TaskFsm::localize(const FsmInput& in, FsmOutput& out) {
             std::abs(target->position.x_m) < kMaxCoordinateM && std::abs(target->position.y_m) < kMaxCoordinateM) {
             own_landmark_reports_.push_back({target->position, tick_});
             emit(target->position, Task::kLandmark, Task::kLandmark, 0, out);
+            out.reported_landmark = target->id;
             out.motion = walk(MotionMode::kRandomWalk);
             enter(FsmState::kReport);
             return;

@@ -171,6 +171,7 @@ struct FsmOutput {
     Task task = Task::kLandmark;        ///< the task last chosen
     MotionCommand motion;
     std::optional<ReportRequest> report;
+    std::optional<uint32_t> reported_landmark;  ///< EKF id of the landmark a new landmark report (`report`) is of
     uint32_t rewards_applied = 0;       ///< reward events attributed to an arm this tick
     uint32_t rewards_unattributed = 0;  ///< reward events for unknown report ids (ignored)
 };

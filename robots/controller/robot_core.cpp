@@ -77,6 +77,16 @@ void RobotCore::forget_unseen() {
     last_seen_ = std::move(seen);
 }
 
+void RobotCore::forget_reported(uint32_t id) {
+    for (const LandmarkEstimate& l : landmarks_) {
+        if (l.id == id && !l.fixed) {
+            (void)ekf_.remove_landmark(id);
+            last_seen_.erase(id);
+            return;
+        }
+    }
+}
+
 TickResult RobotCore::tick(const SensorInput& sensors, const ChainInput& chain, const std::optional<Pose2>& truth) {
     TickResult out;
 
@@ -118,6 +128,7 @@ TickResult RobotCore::tick(const SensorInput& sensors, const ChainInput& chain, 
     in.rewards = chain.rewards;
     out.fsm = fsm_.step(in);
     out.report = out.fsm.report;
+    if (config_.fresh_landmark_reports && out.fsm.reported_landmark) forget_reported(*out.fsm.reported_landmark);
 
     // 4. Navigation.
     const NavigationStep nav = navigator_.step(out.fsm.motion, pose, grf_);

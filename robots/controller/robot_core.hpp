@@ -43,6 +43,13 @@ struct RobotCoreConfig {
     /// landmark_memory_ticks ticks is removed, so the robot's next visit estimates it afresh from that visit's
     /// readings. 0: every landmark is kept for the whole run (scenarios/README.md, controller.landmark_memory_ticks).
     uint32_t landmark_memory_ticks = 0;
+    /// One report, one visit's estimate: a landmark of the EKF map (not frozen) is removed as soon as the robot
+    /// reports it, so its next report of that landmark rests only on readings taken after this one. Without it
+    /// a robot that stays at a landmark (it chooses Landmark Localization again and again, and never stops
+    /// seeing it, so the map memory never runs out) averages every reading of its stay into each report: a
+    /// high-drift robot parked for 300 s reported 0.3-1.1 mm from the landmark, as well as a low-drift one
+    /// (scenarios/README.md, controller.fresh_landmark_reports).
+    bool fresh_landmark_reports = false;
 };
 
 /// The sensor part of one tick.
@@ -95,6 +102,7 @@ class RobotCore {
     void freeze_confirmed(std::span<const Point2> consensus);
     void add_known_landmarks(std::span<const ProposalView> proposals);
     void forget_unseen();
+    void forget_reported(uint32_t id);
 
     RobotCoreConfig config_;
     EkfSlam ekf_;

@@ -70,6 +70,7 @@ Result<RobotSetup> setup_from_scenario(std::string_view scenario_json, RobotKind
         c.fsm.bandit.epsilon = number(controller, "epsilon", "controller.");
         c.fsm.bandit.initial_q = number(controller, "initial_q", "controller.");
         c.landmark_memory_ticks = static_cast<uint32_t>(number(controller, "landmark_memory_ticks", "controller."));
+        c.fresh_landmark_reports = at(controller, "fresh_landmark_reports", "controller.").get<bool>();
         c.fsm.min_landmark_observations =
             static_cast<uint32_t>(number(controller, "min_landmark_observations", "controller."));
         // W-MSR baseline (paper V-C): no chain, no rewards, both tasks with equal probability.

@@ -339,6 +339,7 @@ void read_scenario(const Json& root, Scenario& s) {
         r.number("epsilon", s.controller.epsilon);
         r.number("initial_q", s.controller.initial_q);
         r.integer("landmark_memory_ticks", s.controller.landmark_memory_ticks);
+        r.boolean("fresh_landmark_reports", s.controller.fresh_landmark_reports);
         r.integer("min_landmark_observations", s.controller.min_landmark_observations);
         r.number("speed_min_mps", s.controller.speed_min_mps);
         r.number("speed_max_mps", s.controller.speed_max_mps);
@@ -667,6 +668,7 @@ std::string to_json(const Scenario& s) {
                            {"epsilon", s.controller.epsilon},
                            {"initial_q", s.controller.initial_q},
                            {"landmark_memory_ticks", s.controller.landmark_memory_ticks},
+                           {"fresh_landmark_reports", s.controller.fresh_landmark_reports},
                            {"min_landmark_observations", s.controller.min_landmark_observations},
                            {"speed_min_mps", s.controller.speed_min_mps},
                            {"speed_max_mps", s.controller.speed_max_mps},

@@ -118,6 +118,8 @@ struct Scenario {
         double initial_q = 0.0;
         /// Ticks a robot keeps an EKF landmark it no longer observes (0: for the whole run).
         uint64_t landmark_memory_ticks = 0;
+        /// A robot drops a landmark from its EKF map when it reports it (each report is one visit's estimate).
+        bool fresh_landmark_reports = false;
         /// EKF updates of a landmark before a robot may report it.
         uint64_t min_landmark_observations = 5;
         double speed_min_mps = 0.07;

@@ -212,6 +212,41 @@ TEST(RobotCoreTest, ALandmarkUnseenForTheMapMemoryIsForgottenAndEstimatedAfresh)
     EXPECT_EQ(keeper.slam().landmark_count(), 1u);
 }
 
+/// Runs one robot in the mini world and counts its landmark reports whose EKF landmark is still in the map right
+/// after the report (kept) or no longer is (dropped).
+std::pair<int, int> reported_landmarks_kept_and_dropped(bool fresh) {
+    const MiniWorldConfig w = small_arena(RobotKind::kLowDrift);
+    MiniWorld world(w, 5, {1.0, 1.0, 0.3});
+    MiniChain chain(w.landmarks, 0.05);
+    RobotCoreConfig cfg = testing::core_config_for(w, RobotKind::kLowDrift);
+    cfg.fresh_landmark_reports = fresh;
+    RobotCore core(cfg, 5, world.truth(), Eigen::Matrix3d(Eigen::Vector3d(1e-4, 1e-4, 1e-3).asDiagonal()));
+    int kept = 0, dropped = 0;
+    for (int t = 0; t < 3000; ++t) {
+        const TickResult r = core.tick(world.sensors(), chain.next(), world.truth());
+        if (r.fsm.reported_landmark) {
+            EXPECT_TRUE(r.report && r.report->task == Task::kLandmark);
+            const auto map = core.slam().landmarks();
+            const bool in_map = std::any_of(map.begin(), map.end(), [&](const LandmarkEstimate& l) {
+                return l.id == *r.fsm.reported_landmark;
+            });
+            ++(in_map ? kept : dropped);
+        }
+        chain.submit(r.report);
+        world.step(r.command);
+    }
+    return {kept, dropped};
+}
+
+TEST(RobotCoreTest, FreshLandmarkReportsDropTheReportedLandmarkFromTheMap) {
+    const auto [kept_fresh, dropped_fresh] = reported_landmarks_kept_and_dropped(true);
+    EXPECT_EQ(kept_fresh, 0);
+    EXPECT_GE(dropped_fresh, 3);
+    const auto [kept, dropped] = reported_landmarks_kept_and_dropped(false);
+    EXPECT_GE(kept, 3);
+    EXPECT_EQ(dropped, 0);
+}
+
 TEST(RobotCoreTest, RefusedSensorInputIsReportedAndTheTickStillRuns) {
     const MiniWorldConfig w = small_arena(RobotKind::kLowDrift);
     RobotCore core(testing::core_config_for(w, RobotKind::kLowDrift), 1, {1.0, 1.0, 0.0},

@@ -69,14 +69,15 @@ TEST(ScenarioTest, ShippedSmallArenaIsTheDefault) {
     defaults.description = file->description;
     // The choices scenarios/README.md documents for the bundled small arena: its landmarks stay where they are
     // and leave the consensus set one block after each confirmation; eq. 4 penalizes reports beyond its 5 mm
-    // scale; a 20 cm free-space length scale; a 10 s map memory; 40 landmark readings before a report; an
-    // initial Q of 15 tokens on both arms.
+    // scale; a 20 cm free-space length scale; a 10 s map memory; one visit's readings per landmark report; 40
+    // landmark readings before a report; an initial Q of 15 tokens on both arms.
     defaults.landmarks.relocate_on_confirm = false;
     defaults.chain.consensus_removal_blocks = 1;
     defaults.chain.distance_scale_m = 0.005;
     defaults.chain.distance_penalty = true;
     defaults.chain.free_length_scale_m = 0.2;
     defaults.controller.landmark_memory_ticks = 100;
+    defaults.controller.fresh_landmark_reports = true;
     defaults.controller.min_landmark_observations = 40;
     defaults.controller.initial_q = 15.0;
     EXPECT_EQ(to_json(*file), to_json(defaults));
