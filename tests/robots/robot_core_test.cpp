@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -32,12 +33,16 @@ struct RunResult {
     const TaskBandit* bandit = nullptr;
 };
 
-/// Runs one robot in the mini world for `ticks` ticks.
-RunResult run_robot(RobotKind kind, uint64_t seed, int ticks, std::unique_ptr<RobotCore>& core) {
+/// Runs one robot in the mini world for `ticks` ticks. `configure` may change its config first; `after_tick` sees
+/// each tick's result and the core right after it.
+RunResult run_robot(RobotKind kind, uint64_t seed, int ticks, std::unique_ptr<RobotCore>& core,
+                    const std::function<void(RobotCoreConfig&)>& configure = {},
+                    const std::function<void(const TickResult&, const RobotCore&)>& after_tick = {}) {
     const MiniWorldConfig w = small_arena(kind);
     MiniWorld world(w, seed, {1.0, 1.0, 0.3});
     MiniChain chain(w.landmarks, 0.05);
     RobotCoreConfig cfg = testing::core_config_for(w, kind);
+    if (configure) configure(cfg);
     core = std::make_unique<RobotCore>(cfg, seed, world.truth(),
                                        Eigen::Matrix3d(Eigen::Vector3d(1e-4, 1e-4, 1e-3).asDiagonal()));
     std::ostringstream ticks_csv, rewards_csv;
@@ -47,6 +52,7 @@ RunResult run_robot(RobotKind kind, uint64_t seed, int ticks, std::unique_ptr<Ro
         const ChainInput chain_in = chain.next();
         const TickResult r = core->tick(world.sensors(), chain_in, world.truth());
         EXPECT_FALSE(r.slam_error);
+        if (after_tick) after_tick(r, *core);
         write_tick_row(ticks_csv, r.record);
         for (const RewardRecord& rr : r.rewards) write_reward_row(rewards_csv, rr);
         chain.submit(r.report);
@@ -215,26 +221,19 @@ TEST(RobotCoreTest, ALandmarkUnseenForTheMapMemoryIsForgottenAndEstimatedAfresh)
 /// Runs one robot in the mini world and counts its landmark reports whose EKF landmark is still in the map right
 /// after the report (kept) or no longer is (dropped).
 std::pair<int, int> reported_landmarks_kept_and_dropped(bool fresh) {
-    const MiniWorldConfig w = small_arena(RobotKind::kLowDrift);
-    MiniWorld world(w, 5, {1.0, 1.0, 0.3});
-    MiniChain chain(w.landmarks, 0.05);
-    RobotCoreConfig cfg = testing::core_config_for(w, RobotKind::kLowDrift);
-    cfg.fresh_landmark_reports = fresh;
-    RobotCore core(cfg, 5, world.truth(), Eigen::Matrix3d(Eigen::Vector3d(1e-4, 1e-4, 1e-3).asDiagonal()));
     int kept = 0, dropped = 0;
-    for (int t = 0; t < 3000; ++t) {
-        const TickResult r = core.tick(world.sensors(), chain.next(), world.truth());
-        if (r.fsm.reported_landmark) {
+    std::unique_ptr<RobotCore> core;
+    run_robot(
+        RobotKind::kLowDrift, 5, 3000, core, [&](RobotCoreConfig& c) { c.fresh_landmark_reports = fresh; },
+        [&](const TickResult& r, const RobotCore& c) {
+            if (!r.fsm.reported_landmark) return;
             EXPECT_TRUE(r.report && r.report->task == Task::kLandmark);
-            const auto map = core.slam().landmarks();
+            const auto map = c.slam().landmarks();
             const bool in_map = std::any_of(map.begin(), map.end(), [&](const LandmarkEstimate& l) {
                 return l.id == *r.fsm.reported_landmark;
             });
             ++(in_map ? kept : dropped);
-        }
-        chain.submit(r.report);
-        world.step(r.command);
-    }
+        });
     return {kept, dropped};
 }
 
