@@ -229,9 +229,10 @@ struct PairState {
 
 constexpr size_t kMaxBatch = 16;
 
-// f = prod over the batch of f_{6u+2,Q}(P) * l_{T,pi(Q)}(P) * l_{T+pi(Q),-pi^2(Q)}(P), times the incoming f.
-Fp12 miller_loop_batch(Fp12 f, std::span<PairState> pairs) noexcept {
+// The product over the batch of f_{6u+2,Q}(P) * l_{T,pi(Q)}(P) * l_{T+pi(Q),-pi^2(Q)}(P).
+Fp12 miller_loop_batch(std::span<PairState> pairs) noexcept {
     for (auto& s : pairs) s.t = to_jacobian(s.q);
+    Fp12 f = Fp12::one();
     for (int i = static_cast<int>(kAteLoopNaf.size()) - 2; i >= 0; --i) {
         f = sqr(f);
         for (auto& s : pairs) {
@@ -276,7 +277,8 @@ class MillerAccumulator {
   private:
     void flush() noexcept {
         if (n_ == 0) return;
-        f_ = miller_loop_batch(f_, std::span<PairState>(batch_.data(), n_));
+        // The batches' Miller values multiply (the loop's squarings must not reach the earlier batches).
+        f_ = f_ * miller_loop_batch(std::span<PairState>(batch_.data(), n_));
         n_ = 0;
     }
     Fp12 f_ = Fp12::one();

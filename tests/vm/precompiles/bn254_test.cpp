@@ -300,6 +300,30 @@ TEST(Bn254PrecompileTest, PairingOverManyPairsCrossesTheBatchSize) {
     EXPECT_EQ(r.output.back(), 0);
 }
 
+TEST(Bn254PrecompileTest, PairingProductSpansBatches) {
+    // 16 x e(P, Q) in the first Miller-loop batch (not 1 on its own) and e(-16 P, Q) in the second: the product
+    // is 1 only if the batches' Miller values are multiplied, not the first one raised further by the second
+    // batch's squarings.
+    const bytes q = hex(kG2Hex);
+    bytes input;
+    for (int i = 0; i < 16; ++i) input += hex(kG1Hex) + q;
+    input += g1_bytes(g1_neg(g1_mul(g1_generator(), Limbs{16, 0, 0, 0}))) + q;
+    ExecResult r = run(8, input, 45000 + 17 * 34000);
+    EXPECT_EQ(r.status, StatusCode::success);
+    EXPECT_EQ(r.output.back(), 1);
+    // And 33 pairs (three batches): 32 x e(P, Q) e(-32 P, Q).
+    input.clear();
+    for (int i = 0; i < 32; ++i) input += hex(kG1Hex) + q;
+    input += g1_bytes(g1_neg(g1_mul(g1_generator(), Limbs{32, 0, 0, 0}))) + q;
+    r = run(8, input, 45000 + 33 * 34000);
+    EXPECT_EQ(r.output.back(), 1);
+    // One pair fewer in the first batch breaks it.
+    input.replace(0, 192, bytes(64, 0) + q);
+    r = run(8, input, 45000 + 33 * 34000);
+    EXPECT_EQ(r.status, StatusCode::success);
+    EXPECT_EQ(r.output.back(), 0);
+}
+
 TEST(Bn254PrecompileTest, PairingRejectsInvalidInput) {
     const bytes g = hex(kG1Hex), q = hex(kG2Hex);
     expect_failure(8, g + q + bytes(1, 0), Bn254Error::kBadLength);
