@@ -12,6 +12,7 @@
 #include "vm/base/bytes.hpp"
 #include "vm/base/result.hpp"
 #include "vm/precompiles/bn254_field.hpp"
+#include "vm/precompiles/curve.hpp"
 
 namespace swarm::vm::bn254 {
 
@@ -25,19 +26,10 @@ enum class [[nodiscard]] Bn254Error{
 /// A short, stable English name of the error.
 std::string_view to_string(Bn254Error e) noexcept;
 
-/// A point in Jacobian coordinates (x/z^2, y/z^3); z == 0 is the point at infinity.
-template <class F>
-struct Jacobian {
-    F x{}, y{}, z{};
-    constexpr bool is_infinity() const noexcept { return z.is_zero(); }
-};
-
-/// An affine point; `infinity` set means the point at infinity (encoded as all zeros by EIP-196/197).
-template <class F>
-struct Affine {
-    F x{}, y{};
-    bool infinity = true;
-};
+/// Points in Jacobian and affine coordinates (vm/precompiles/curve.hpp); an affine point at infinity is encoded
+/// as all zeros by EIP-196/197.
+using ec::Affine;
+using ec::Jacobian;
 
 /// Points of G1 (over Fp) and of the twist (over Fp2), projective and affine.
 using G1 = Jacobian<Fp>;

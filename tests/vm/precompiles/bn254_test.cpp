@@ -32,94 +32,30 @@ constexpr std::string_view kTwistPointOutsideG2Hex =
     "101f7278419308b95099eca02dcee0c5381f4d26d1d62313f057167f064101ce";
 constexpr std::string_view kModulusHex = "30644e72e131a029b85045b68181585d97816a916871ca8d3c208c16d87cfd47";
 
-class Rng {
+class Rng : public test::TowerRng<Fp, kXi> {
   public:
-    Fp fp() {
-        Limbs l{};
-        do {
-            for (auto& w : l) w = rng_();
-            l[3] &= 0x3fffffffffffffffULL;
-        } while (!detail::less(l, kModulus));
-        return Fp::from_raw(l);
-    }
-    Fp2 fp2() { return {fp(), fp()}; }
-    Fp6 fp6() { return {fp2(), fp2(), fp2()}; }
-    Fp12 fp12() { return {fp6(), fp6()}; }
-    Limbs scalar() { return {rng_(), rng_(), rng_(), rng_() & 0x0fffffffffffffffULL}; }
-
-  private:
-    std::mt19937_64 rng_{1108};
+    Rng() : TowerRng(1108) {}
 };
-
-template <class F>
-F pow_limbs(const F& a, const Limbs& e) {
-    F r = F::one();
-    for (int i = 255; i >= 0; --i) {
-        r = r * r;
-        if ((e[i / 64] >> (i % 64)) & 1) r = r * a;
-    }
-    return r;
-}
 
 // ---- fields ----------------------------------------------------------------------------------------------
 
 TEST(Bn254FieldTest, MontgomeryFormRoundTrips) {
-    EXPECT_EQ(Fp::from_u64(5).raw(), (Limbs{5, 0, 0, 0}));
-    EXPECT_EQ(Fp::one().raw(), (Limbs{1, 0, 0, 0}));
-    const Limbs p_minus_1{kModulus[0] - 1, kModulus[1], kModulus[2], kModulus[3]};
-    EXPECT_EQ(Fp::from_raw(p_minus_1) + Fp::one(), Fp::zero());
-    EXPECT_EQ((Fp::zero() - Fp::one()).raw(), p_minus_1);
-    EXPECT_EQ((Fp::from_raw(p_minus_1) * Fp::from_raw(p_minus_1)), Fp::one());  // (-1)^2
-    EXPECT_EQ(Fp::from_u64(6) * Fp::from_u64(7), Fp::from_u64(42));
     Rng rng;
-    for (int i = 0; i < 50; ++i) {
-        const Fp a = rng.fp();
-        EXPECT_EQ(Fp::from_raw(a.raw()), a);
-    }
+    test::check_montgomery_form(rng);
 }
 
-TEST(Bn254FieldTest, InversesAndRingLaws) {
-    Rng rng;
-    for (int i = 0; i < 20; ++i) {
-        const Fp a = rng.fp(), b = rng.fp(), c = rng.fp();
-        EXPECT_EQ(a * inv(a), Fp::one());
-        EXPECT_EQ(a * (b + c), a * b + a * c);
-        EXPECT_EQ((a - b) + b, a);
-        const Fp2 x = rng.fp2(), y = rng.fp2();
-        EXPECT_EQ(x * inv(x), Fp2::one());
-        EXPECT_EQ(sqr(x), x * x);
-        EXPECT_EQ(mul_by_xi(x), (x * Fp2{Fp::from_u64(9), Fp::one()}));
-        EXPECT_EQ(x * y, y * x);
-        const Fp6 s = rng.fp6(), t = rng.fp6();
-        EXPECT_EQ(s * inv(s), Fp6::one());
-        EXPECT_EQ(sqr(s), s * s);
-        EXPECT_EQ(mul_by_01(s, x, y), (s * Fp6{x, y, Fp2::zero()}));
-        EXPECT_EQ(mul_by_v(s), (s * Fp6{Fp2::zero(), Fp2::one(), Fp2::zero()}));
-        EXPECT_EQ(s * t, t * s);
-        const Fp12 f = rng.fp12(), g = rng.fp12();
-        EXPECT_EQ(f * inv(f), Fp12::one());
-        EXPECT_EQ(sqr(f), f * f);
-        EXPECT_EQ(mul_by_line(f, x, y, x + y), (f * Fp12{{x, Fp2::zero(), Fp2::zero()}, {y, x + y, Fp2::zero()}}));
-        EXPECT_EQ((f * g) * f, f * (g * f));
-    }
-    EXPECT_EQ(inv(Fp::zero()), Fp::zero());
-    // i^2 = -1 and v^3 = xi.
-    const Fp2 i{Fp::zero(), Fp::one()};
-    EXPECT_EQ(sqr(i), -Fp2::one());
-    const Fp6 v{Fp2::zero(), Fp2::one(), Fp2::zero()};
-    EXPECT_EQ(v * v * v, (Fp6{Fp2{Fp::from_u64(9), Fp::one()}, Fp2::zero(), Fp2::zero()}));
+TEST(Bn254FieldTest, MontgomeryConstantsAreDerivedFromTheModulus) {
+    // -p^-1 mod 2^64, R mod p and R^2 mod p, derived at compile time from p, against their published values.
+    const auto& m = field::kMontgomery<FpParams>;
+    EXPECT_EQ(m.inv, 0x87d20782e4866389ULL);
+    EXPECT_EQ(m.r, (Limbs{0xd35d438dc58f0d9dULL, 0x0a78eb28f5c70b3dULL, 0x666ea36f7879462cULL, 0x0e0a77c19a07df2fULL}));
+    EXPECT_EQ(m.r2,
+              (Limbs{0xf32cfc5b538afa89ULL, 0xb5e71911d44501fbULL, 0x47ab1eff0a417ff6ULL, 0x06d89f71cab8351fULL}));
 }
 
-TEST(Bn254FieldTest, FrobeniusIsThePthPower) {
+TEST(Bn254FieldTest, TowerLawsAndFrobenius) {
     Rng rng;
-    const Fp12 f = rng.fp12();
-    EXPECT_EQ(frobenius(f), pow_limbs(f, kModulus));
-    Fp12 g = f;
-    for (int i = 0; i < 12; ++i) g = frobenius(g);
-    EXPECT_EQ(g, f);
-    Fp12 six = f;
-    for (int i = 0; i < 6; ++i) six = frobenius(six);
-    EXPECT_EQ(six, conj(f));
+    test::check_tower_laws(rng, 20);
 }
 
 // ---- curves ----------------------------------------------------------------------------------------------
@@ -431,13 +367,7 @@ TEST(Bn254PrecompileTest, RandomInputsNeverCrash) {
         for (int k = 0; k < 4; ++k) {
             bytes input(len, 0);
             for (auto& b : input) b = static_cast<uint8_t>(rng());
-            for (uint8_t id : {6, 7, 8}) {
-                const ExecResult r = run(id, input, 10'000'000);
-                EXPECT_TRUE(r.status == StatusCode::success || r.status == StatusCode::precompile_failure);
-                if (r.status == StatusCode::precompile_failure) {
-                    EXPECT_EQ(r.gas_left, 0);
-                }
-            }
+            for (uint8_t id : {6, 7, 8}) test::expect_success_or_clean_failure(run(id, input, 10'000'000));
         }
     }
 }
