@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -27,9 +28,11 @@ unsigned jobs() {
 }
 
 /// id -> reason. A line is "<id>\t<reason>" or "<id> # <reason>"; '#' lines and blank lines are comments.
-std::map<std::string, std::string> load_known_failures() {
+/// nullopt when the file cannot be read (an empty list is a list).
+std::optional<std::map<std::string, std::string>> load_known_failures() {
     std::map<std::string, std::string> known;
     std::ifstream in(kKnownFailures);
+    if (!in.good()) return std::nullopt;
     std::string line;
     while (std::getline(in, line)) {
         if (line.empty() || line[0] == '#') continue;
@@ -60,8 +63,9 @@ TEST(ConformanceTest, VmTestsAllPass) {
 }
 
 TEST(ConformanceTest, GeneralStateTestsFailOnlyWhereKnown) {
-    const auto known = load_known_failures();
-    ASSERT_FALSE(known.empty()) << "cannot read " << kKnownFailures;
+    const auto loaded = load_known_failures();
+    ASSERT_TRUE(loaded.has_value()) << "cannot read " << kKnownFailures;
+    const auto& known = *loaded;
     for (const auto& [id, reason] : known) EXPECT_FALSE(reason.empty()) << "no reason given for " << id;
 
     std::set<std::string> seen;

@@ -10,6 +10,7 @@
 #include "vm/crypto/keccak.hpp"
 #include "vm/precompiles/blake2f.hpp"
 #include "vm/precompiles/bn254.hpp"
+#include "vm/precompiles/kzg.hpp"
 #include "vm/precompiles/modexp.hpp"
 
 namespace swarm::vm {
@@ -18,12 +19,15 @@ namespace {
 
 using u128 = unsigned __int128;
 
-// The address's last byte when it is 0x01..0x09, otherwise 0.
+// The highest precompile address of Cancun: 0x0a, the KZG point evaluation (EIP-4844).
+constexpr uint8_t kLastPrecompile = 0x0a;
+
+// The address's last byte when it is 0x01..0x0a, otherwise 0.
 uint8_t precompile_id(const Address& addr) noexcept {
     for (size_t i = 0; i + 1 < Address::size(); ++i)
         if (addr.bytes[i] != 0) return 0;
     const uint8_t id = addr.bytes[Address::size() - 1];
-    return id >= 1 && id <= 9 ? id : 0;
+    return id >= 1 && id <= kLastPrecompile ? id : 0;
 }
 
 // base + per_word * ceil(size / 32): the Yellow Paper's linear precompile prices.
@@ -112,6 +116,8 @@ int64_t precompile_gas_cost(const Address& addr, bytes_view input) noexcept {
         }
         case 9:  // EIP-152: one gas per round; a malformed length costs nothing and then fails
             return input.size() == kBlake2fInputSize ? blake2f_rounds(input) : 0;
+        case 10:  // EIP-4844: a flat price, whatever the input
+            return kzg::kPointEvaluationGas;
         default:
             return 0;
     }
@@ -166,6 +172,11 @@ ExecResult run_precompile(const Address& addr, bytes_view input, int64_t gas) no
         }
         case 9: {
             auto r = blake2f(input);
+            if (!r) return failure();
+            return make_result(StatusCode::success, gas_left, bytes(r->data(), r->size()));
+        }
+        case 10: {
+            auto r = kzg::point_evaluation(input);
             if (!r) return failure();
             return make_result(StatusCode::success, gas_left, bytes(r->data(), r->size()));
         }

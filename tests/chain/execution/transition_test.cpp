@@ -5,6 +5,8 @@
 #include <set>
 
 #include "chain/state/state_root.hpp"
+#include "vm/crypto/hashes.hpp"
+#include "vm/precompiles/bls12_381.hpp"
 
 namespace {
 
@@ -306,6 +308,59 @@ TEST_F(TransitionTest, SelfdestructInTheCreatingTransactionDeletes) {
     ASSERT_TRUE(r->receipt.success);
     EXPECT_EQ(state.find(create_address(kSender, 0)), nullptr);
     EXPECT_EQ(balance(kBeneficiary), uint256{55});
+}
+
+// The point-evaluation precompile's input claiming that the constant polynomial 7 takes the value y at z = 5:
+// commitment 7 G1 and the point at infinity as the proof (the quotient is zero). Correct for y = 7 only.
+bytes point_evaluation_input(uint64_t y) {
+    namespace bls = vm::bls12_381;
+    const auto c = bls::compress_g1(bls::g1_mul(bls::g1_generator(), vm::field::Limbs<4>{7, 0, 0, 0}));
+    const bytes commitment(c.data(), c.size());
+    Hash h = sha256(commitment);
+    h.bytes[0] = 0x01;
+    bytes z(32, 0), value(32, 0), proof(48, 0);
+    z[31] = 5;
+    value[31] = static_cast<uint8_t>(y);
+    proof[0] = 0xc0;
+    return bytes(h.view()) + z + value + commitment + proof;
+}
+
+TEST_F(TransitionTest, PointEvaluationPrecompileThroughStaticcall) {
+    // calldatacopy(0, 0, calldatasize); ok = staticcall(100000, 0x0a, 0, calldatasize, 0, 0x40);
+    // sstore(0, ok); sstore(1, mload(0)); sstore(2, mload(0x20)); sstore(3, returndatasize); stop.
+    const bytes contract = code(
+        "365f5f37"
+        "60405f365f600a620186a0fa"
+        "5f55"
+        "5f51600155"
+        "602051600255"
+        "3d600355"
+        "00");
+    state.put_account(kTarget, 1, 0, contract, {});
+    Transaction tx = call_tx(kTarget, 300000);
+    tx.data = point_evaluation_input(7);
+    auto r = transition(state, env, tx, kSender);
+    ASSERT_TRUE(r.has_value());
+    ASSERT_TRUE(r->receipt.success);
+    EXPECT_EQ(state.get_storage(kTarget, 0), uint256{1});
+    EXPECT_EQ(state.get_storage(kTarget, 1), uint256{4096});  // FIELD_ELEMENTS_PER_BLOB
+    EXPECT_EQ(state.get_storage(kTarget, 2),
+              *parse_uint256("0x73eda753299d7d483339d80809a1d80553bda402fffe5bfeffffffff00000001"));
+    EXPECT_EQ(state.get_storage(kTarget, 3), uint256{64});
+    const uint64_t success_gas = r->gas_used;
+
+    // A wrong value: the call fails and consumes all of its 100,000 gas (EIP-4844) instead of 50,000, and leaves
+    // the output area (the input's first two words) as it was; slots 0 and 3 stay zero, 2 x 19,900 gas less.
+    state.put_account(kTarget, 1, 0, contract, {});
+    tx.nonce = 1;
+    tx.data = point_evaluation_input(8);
+    r = transition(state, env, tx, kSender);
+    ASSERT_TRUE(r.has_value());
+    ASSERT_TRUE(r->receipt.success);
+    EXPECT_EQ(state.get_storage(kTarget, 0), uint256{0});
+    EXPECT_EQ(state.get_storage(kTarget, 1), load_be32(tx.data.data()));
+    EXPECT_EQ(state.get_storage(kTarget, 3), uint256{0});
+    EXPECT_EQ(r->gas_used, success_gas + 50000 - 2 * 19900);
 }
 
 TEST(CreateAddressTest, KnownVectors) {

@@ -1,8 +1,12 @@
-// Timings of the expensive precompiles (not run by CTest): ecrecover, bn254 add/mul/pairing, modexp, blake2f.
+// Timings of the expensive precompiles (not run by CTest): ecrecover, bn254 add/mul/pairing, modexp, blake2f
+// and the KZG point evaluation (its input read from ../shared/fixtures/kzg at run time).
 
 #include <benchmark/benchmark.h>
 
+#include "tests/vm/precompiles/kzg_fixtures.hpp"
 #include "vm/base/bytes.hpp"
+#include "vm/crypto/hashes.hpp"
+#include "vm/precompiles/bls12_381.hpp"
 #include "vm/precompiles/bn254.hpp"
 #include "vm/precompiles/precompiles.hpp"
 
@@ -99,6 +103,36 @@ void BM_Blake2f12Rounds(benchmark::State& state) {
     run_case(state, 9, input);
 }
 BENCHMARK(BM_Blake2f12Rounds);
+
+// A correct proof of the consensus-spec vectors with a commitment and proof off infinity and z, y full-size
+// field elements, so that both pairs enter the Miller loop and both scalar multiplications are full length.
+void BM_KzgPointEvaluation(benchmark::State& state) {
+    const auto c = test::read_kzg_case(test::kKzgFixtures / "tests/verify_kzg_proof/kzg-mainnet" /
+                                       "verify_kzg_proof_case_correct_proof_2_5");
+    if (!c) {
+        state.SkipWithError(c.error().message.c_str());
+        return;
+    }
+    const bytes& commitment = c->input.at("commitment");
+    Hash h = sha256(commitment);
+    h.bytes[0] = 0x01;
+    run_case(state, 10, bytes(h.view()) + c->input.at("z") + c->input.at("y") + commitment + c->input.at("proof"));
+}
+BENCHMARK(BM_KzgPointEvaluation)->Unit(benchmark::kMicrosecond);
+
+// The parts of a point evaluation: one G1 decompression (with its subgroup check) and the two-pair pairing.
+void BM_Bls12381G1Decompress(benchmark::State& state) {
+    const auto enc = bls12_381::compress_g1(bls12_381::g1_generator());
+    for (auto _ : state) benchmark::DoNotOptimize(bls12_381::decompress_g1(enc));
+}
+BENCHMARK(BM_Bls12381G1Decompress)->Unit(benchmark::kMicrosecond);
+
+void BM_Bls12381Pairing2(benchmark::State& state) {
+    const bls12_381::G1Affine ps[] = {bls12_381::g1_generator(), bls12_381::g1_neg(bls12_381::g1_generator())};
+    const bls12_381::G2Affine qs[] = {bls12_381::g2_generator(), bls12_381::g2_generator()};
+    for (auto _ : state) benchmark::DoNotOptimize(bls12_381::multi_pairing(ps, qs));
+}
+BENCHMARK(BM_Bls12381Pairing2)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace swarm::vm

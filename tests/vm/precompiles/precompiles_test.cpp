@@ -17,10 +17,10 @@ using test::hex;
 using test::precompile_address;
 using test::run;
 
-TEST(PrecompilesTest, AddressesOneToNineArePrecompiles) {
-    for (int id = 1; id <= 9; ++id) EXPECT_TRUE(is_precompile(precompile_address(static_cast<uint8_t>(id)))) << id;
+TEST(PrecompilesTest, AddressesOneToTenArePrecompiles) {
+    for (int id = 1; id <= 10; ++id) EXPECT_TRUE(is_precompile(precompile_address(static_cast<uint8_t>(id)))) << id;
     EXPECT_FALSE(is_precompile(precompile_address(0)));
-    EXPECT_FALSE(is_precompile(precompile_address(0x0a)));  // KZG point evaluation is not provided
+    EXPECT_FALSE(is_precompile(precompile_address(0x0b)));  // EIP-2537's BLS12-381 operations come after Cancun
     EXPECT_FALSE(is_precompile(precompile_address(0xff)));
     Address high = precompile_address(1);
     high.bytes[0] = 1;
@@ -31,10 +31,10 @@ TEST(PrecompilesTest, AddressesOneToNineArePrecompiles) {
 }
 
 TEST(PrecompilesTest, NonPrecompileAddressIsInternalError) {
-    const ExecResult r = run(0x0a, bytes{}, 100000);
+    const ExecResult r = run(0x0b, bytes{}, 100000);
     EXPECT_EQ(r.status, StatusCode::internal_error);
     EXPECT_EQ(r.gas_left, 0);
-    EXPECT_EQ(precompile_gas_cost(precompile_address(0x0a), bytes{}), 0);
+    EXPECT_EQ(precompile_gas_cost(precompile_address(0x0b), bytes{}), 0);
 }
 
 TEST(PrecompilesTest, Sha256KnownAnswersAndGas) {
@@ -177,6 +177,7 @@ TEST(PrecompilesTest, GasCostsFollowCancunPrices) {
     // The pair count rounds down; the bad length is a failure after the charge.
     EXPECT_EQ(precompile_gas_cost(precompile_address(8), bytes(191, 0)), 45000);
     EXPECT_EQ(precompile_gas_cost(precompile_address(9), empty), 0);
+    EXPECT_EQ(precompile_gas_cost(precompile_address(10), empty), 50000);
 }
 
 TEST(PrecompilesTest, RandomInputsNeverCrash) {
@@ -187,7 +188,7 @@ TEST(PrecompilesTest, RandomInputsNeverCrash) {
         const size_t len = rng() % 400;
         bytes input(len, 0);
         for (auto& b : input) b = static_cast<uint8_t>(rng());
-        const uint8_t id = static_cast<uint8_t>(1 + iter % 9);
+        const uint8_t id = static_cast<uint8_t>(1 + iter % 10);
         if (id == 5 && len >= 96) {
             for (size_t w = 0; w < 3; ++w) {
                 std::fill_n(input.begin() + static_cast<std::ptrdiff_t>(32 * w), 31, 0);
