@@ -81,21 +81,29 @@ template <bool kSub, size_t N, size_t... I>
 #endif
 }  // namespace detail
 
+namespace detail {
+// The portable form (and the one constant evaluation uses): 128-bit sums and differences limb by limb.
+template <bool kSub, size_t N>
+constexpr uint64_t add_sub_portable(Limbs<N>& out, const Limbs<N>& a, const Limbs<N>& b) noexcept {
+    uint64_t carry = 0;
+    Limbs<N> r{};
+    for (size_t i = 0; i < N; ++i) {
+        const u128 v = kSub ? u128{a[i]} - b[i] - carry : u128{a[i]} + b[i] + carry;
+        r[i] = static_cast<uint64_t>(v);
+        carry = static_cast<uint64_t>(v >> 64) & 1;
+    }
+    out = r;
+    return carry;
+}
+}  // namespace detail
+
 /// out = a - b, returning the borrow out of the top limb. `out` may alias `a` or `b`.
 template <size_t N>
 constexpr uint64_t sub_borrow(Limbs<N>& out, const Limbs<N>& a, const Limbs<N>& b) noexcept {
 #if defined(__x86_64__)
     if (!std::is_constant_evaluated()) return detail::add_sub_x86<true>(out, a, b, std::make_index_sequence<N>{});
 #endif
-    uint64_t borrow = 0;
-    Limbs<N> r{};
-    for (size_t i = 0; i < N; ++i) {
-        const u128 d = u128{a[i]} - b[i] - borrow;
-        r[i] = static_cast<uint64_t>(d);
-        borrow = static_cast<uint64_t>(d >> 64) & 1;
-    }
-    out = r;
-    return borrow;
+    return detail::add_sub_portable<true>(out, a, b);
 }
 
 /// out = a + b, returning the carry out of the top limb. `out` may alias `a` or `b`.
@@ -104,15 +112,7 @@ constexpr uint64_t add_carry(Limbs<N>& out, const Limbs<N>& a, const Limbs<N>& b
 #if defined(__x86_64__)
     if (!std::is_constant_evaluated()) return detail::add_sub_x86<false>(out, a, b, std::make_index_sequence<N>{});
 #endif
-    uint64_t carry = 0;
-    Limbs<N> r{};
-    for (size_t i = 0; i < N; ++i) {
-        const u128 sum = u128{a[i]} + b[i] + carry;
-        r[i] = static_cast<uint64_t>(sum);
-        carry = static_cast<uint64_t>(sum >> 64);
-    }
-    out = r;
-    return carry;
+    return detail::add_sub_portable<false>(out, a, b);
 }
 
 /// a / d for a small divisor d > 0; `remainder` receives a mod d.
