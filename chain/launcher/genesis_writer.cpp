@@ -1,8 +1,11 @@
 #include "chain/launcher/genesis_writer.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -25,12 +28,26 @@ constexpr uint32_t kDefaultRobots = 15;
 constexpr uint64_t kDefaultPeriodS = 2;
 
 Result<void> write_file(const std::string& path, const std::string& text, bool secret) {
+    if (secret) {
+        // Created 0600 (and narrowed if it existed) before a byte is written: never readable by others.
+        const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC | O_NOFOLLOW, 0600);
+        if (fd < 0) return fail_msg("cannot write " + path);
+        bool ok = ::fchmod(fd, 0600) == 0;
+        for (size_t off = 0; ok && off < text.size();) {
+            const ssize_t n = ::write(fd, text.data() + off, text.size() - off);
+            if (n < 0 && errno == EINTR) continue;
+            ok = n > 0;
+            if (ok) off += static_cast<size_t>(n);
+        }
+        ok = ::close(fd) == 0 && ok;
+        if (!ok) return fail_msg("cannot write " + path);
+        return {};
+    }
     std::ofstream out(path, std::ios::trunc);
     if (!out) return fail_msg("cannot write " + path);
     out << text;
     out.close();
     if (!out) return fail_msg("cannot write " + path);
-    if (secret) ::chmod(path.c_str(), 0600);
     return {};
 }
 
@@ -40,8 +57,22 @@ PrivateKey robot_key(uint64_t seed, uint32_t index) {
     return PrivateKey::from_seed("swarmchain/robot/" + std::to_string(seed) + "/" + std::to_string(index));
 }
 
+std::vector<RobotKey> robot_keys(uint64_t seed, uint32_t count) {
+    std::vector<RobotKey> keys;
+    for (uint32_t i = 0; i < count; ++i) {
+        RobotKey k{i, robot_key(seed, i), {}};
+        k.address = k.key.address();
+        keys.push_back(std::move(k));
+    }
+    return keys;
+}
+
 std::string key_file_path(const std::string& dir, uint32_t index) {
     return (fs::path(dir) / "keys" / ("robot-" + std::to_string(index) + ".json")).string();
+}
+
+std::string robot_addresses_path(const std::string& dir) {
+    return (fs::path(dir) / "robot-addresses.json").string();
 }
 
 Result<GenesisPlan> make_genesis(const GenesisOptions& o) {
@@ -75,11 +106,7 @@ Result<GenesisPlan> make_genesis(const GenesisOptions& o) {
     plan.mode = mode;
 
     const uint64_t seed = o.seed ? *o.seed : (scenario ? scenario->seed : 1);
-    for (uint32_t i = 0; i < robots; ++i) {
-        RobotKey k{i, robot_key(seed, i), {}};
-        k.address = k.key.address();
-        plan.robots.push_back(std::move(k));
-    }
+    plan.robots = robot_keys(seed, robots);
 
     json g;
     g["config"] = {{"chainId", o.chain_id}, {"clique", {{"period", period}, {"epoch", 30000}}}, {"baseFeePerGas", 0}};
@@ -139,18 +166,27 @@ Result<Hash> genesis_hash(const json& genesis) {
     return genesis_block(*parsed, *state).hash();
 }
 
-Result<void> write_genesis(const GenesisPlan& plan, const std::string& dir) {
+Result<void> write_robot_keys(const std::vector<RobotKey>& keys, const std::string& dir) {
     std::error_code ec;
     fs::create_directories(fs::path(dir) / "keys", ec);
     if (ec) return fail_msg("cannot create " + (fs::path(dir) / "keys").string() + ": " + ec.message());
-    if (auto r = write_file((fs::path(dir) / "genesis.json").string(), plan.genesis.dump(2) + "\n", false); !r)
-        return r;
-    for (const auto& r : plan.robots) {
+    json addresses = json::array();
+    for (const auto& r : keys) {
         const json k = {{"privateKey", to_hex_0x(bytes_view{r.key.secret().data(), r.key.secret().size()})},
                         {"address", r.address.hex()}};
         if (auto w = write_file(key_file_path(dir, r.index), k.dump(2) + "\n", true); !w) return w;
+        addresses.push_back(r.address.hex());
     }
-    return {};
+    return write_file(robot_addresses_path(dir), addresses.dump(2) + "\n", false);
+}
+
+Result<void> write_genesis(const GenesisPlan& plan, const std::string& dir) {
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec) return fail_msg("cannot create " + dir + ": " + ec.message());
+    if (auto r = write_file((fs::path(dir) / "genesis.json").string(), plan.genesis.dump(2) + "\n", false); !r)
+        return r;
+    return write_robot_keys(plan.robots, dir);
 }
 
 std::string describe(const GenesisPlan& plan, const std::string& dir) {

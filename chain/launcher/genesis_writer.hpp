@@ -9,7 +9,8 @@
 /// balance; the task tree (swarm:task_tree at 0x…5002, when this build has it) gets its parameters from the
 /// scenario (mode, swarm size, cluster radius). Timestamp 0, so two runs with one seed share the genesis hash.
 ///
-/// Files: DIR/genesis.json and DIR/keys/robot-<i>.json ({"privateKey": "0x..", "address": "0x.."}, mode 0600).
+/// Files: DIR/genesis.json, DIR/keys/robot-<i>.json ({"privateKey": "0x..", "address": "0x.."}, mode 0600) and
+/// DIR/robot-addresses.json (a JSON array of the addresses, robot i at index i: swarm-sim's --robot-addresses).
 /// Pure planning (make_genesis) is separate from writing (write_genesis) so tests need no files.
 
 #include <cstdint>
@@ -68,16 +69,25 @@ struct GenesisPlan {
 /// The key of robot `index` for `seed` (see the file comment).
 PrivateKey robot_key(uint64_t seed, uint32_t index);
 
+/// The keys of robots 0 .. count - 1 for `seed`.
+std::vector<RobotKey> robot_keys(uint64_t seed, uint32_t count);
+
 /// Plans the genesis. Fails naming the problem: an unreadable or invalid scenario (its own message), a block
 /// period that is not whole seconds, zero robots, a bad mode. The plan's genesis is checked: it parses and its
 /// native entries install (chain/natives).
 Result<GenesisPlan> make_genesis(const GenesisOptions& options);
 
-/// Writes DIR/genesis.json and DIR/keys/robot-<i>.json (creating DIR and DIR/keys). Fails naming the file.
+/// Writes DIR/keys/robot-<i>.json and DIR/robot-addresses.json (creating DIR and DIR/keys). Fails naming the file.
+Result<void> write_robot_keys(const std::vector<RobotKey>& keys, const std::string& dir);
+
+/// Writes DIR/genesis.json, the key files and the address list (write_robot_keys). Fails naming the file.
 Result<void> write_genesis(const GenesisPlan& plan, const std::string& dir);
 
 /// The path of robot i's key file under DIR.
 std::string key_file_path(const std::string& dir, uint32_t index);
+
+/// The path of the robot address list under DIR.
+std::string robot_addresses_path(const std::string& dir);
 
 /// The genesis hash of a genesis document (as every node computes it). Fails as parse_genesis/natives.
 Result<Hash> genesis_hash(const nlohmann::json& genesis);

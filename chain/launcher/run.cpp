@@ -176,7 +176,19 @@ class Runner {
             plan_ = std::move(*plan);
             auto h = genesis_hash(plan_.genesis);
             if (h) genesis_hash_ = to_hex_0x(h->view());
+        } else if (auto w = write_robot_keys(robot_keys(scenario_.seed, robots_), dir_); !w) {
+            // Without the chain the robots still sign their Hello to the simulator with these keys.
+            std::cerr << "error: " << w.error().message << "\n";
+            return 1;
         }
+        // The control secret: swarm-sim reads it from a 0600 file, removed once it listens; the launcher keeps it
+        // in memory for its own control connection. Never on a command line (world-readable in /proc).
+        auto secret = proto::generate_secret();
+        if (!secret) {
+            std::cerr << "error: control secret: " << secret.error().message << "\n";
+            return 1;
+        }
+        control_secret_ = *secret;
         return 0;
     }
 
@@ -192,17 +204,34 @@ class Runner {
     }
 
     int start_sim() {
+        const std::string secret_path = path("control.secret");
+        std::error_code ec;
+        fs::remove(secret_path, ec);  // a previous run's, if it died before removing it
+        if (auto w = proto::write_secret_file(secret_path, control_secret_); !w) return fail_with(w.error().message);
         std::vector<std::string> argv{sim_bin_, "--scenario", scenario_path_, "--seed", std::to_string(scenario_.seed),
                                       "--port", "0", "--mode", lockstep_ ? "lockstep" : "realtime",
                                       "--truth-out", path("truth.csv"),
-                                      "--duration-ticks", std::to_string(scenario_.time.duration_ticks)};
+                                      "--duration-ticks", std::to_string(scenario_.time.duration_ticks),
+                                      "--robot-addresses", robot_addresses_path(dir_),
+                                      "--control-secret-file", secret_path};
         // Lockstep: every node is a clock client and the launcher a barrier control client (it sends the chain's
         // confirmations before each seal phase ends, so they land at a deterministic tick).
         const uint32_t barrier = lockstep_ ? (chain_ ? robots_ : 0) + 1 : 0;
         argv.insert(argv.end(), {"--clock-clients", std::to_string(barrier)});
         auto p = Process::start("swarm-sim", argv, path("sim.log"));
-        if (!p) return fail_with(p.error().message);
+        if (!p) {
+            fs::remove(secret_path, ec);
+            return fail_with(p.error().message);
+        }
         sim_ = std::make_unique<Process>(std::move(*p));
+        // swarm-sim has read the secret once it listens (or it has exited): the file goes either way.
+        struct RemoveSecret {
+            std::string path;
+            ~RemoveSecret() {
+                std::error_code e;
+                fs::remove(path, e);
+            }
+        } remove_secret{secret_path};
         size_t offset = 0;
         const auto deadline = Clock::now() + std::chrono::seconds(20);
         while (sim_port_ == 0) {
@@ -252,14 +281,19 @@ class Runner {
     }
 
     int connect_control() {
-        auto c = proto::Client::connect(sim_host_, sim_port_, 5000);
-        if (!c) return fail_with("cannot connect to swarm-sim at " + sim_address_ + ": " +
-                                 std::string(proto::to_string(c.error())));
-        control_ = std::make_unique<proto::Client>(std::move(*c));
-        auto w = control_->handshake(proto::Role::kControl, 0, lockstep_ ? proto::kHelloFlagSlotBarrier : 0);
-        if (!w) return fail_with("swarm-sim refused the control client: " + std::string(proto::to_string(w.error())) +
-                                 " " + control_->error_text());
-        welcome_ = *w;
+        auto joined =
+            proto::Client::join(sim_host_, sim_port_, proto::Role::kControl, 0,
+                                lockstep_ ? proto::kHelloFlagSlotBarrier : 0, control_secret_, std::chrono::seconds(5));
+        if (!joined) {
+            const auto& e = joined.error();
+            if (e.code == proto::ProtocolError::kConnectFailed)
+                return fail_with("cannot connect to swarm-sim at " + sim_address_ + ": " +
+                                 std::string(proto::to_string(e.code)));
+            return fail_with("swarm-sim refused the control client: " + std::string(proto::to_string(e.code)) + " " +
+                             e.text);
+        }
+        control_ = std::make_unique<proto::Client>(std::move(joined->client));
+        welcome_ = joined->welcome;
         if (auto s = control_->send(proto::Message{proto::QueryLandmarks{}}); !s)
             return fail_with("swarm-sim control connection: " + std::string(proto::to_string(s.error())));
         return 0;
@@ -272,10 +306,10 @@ class Runner {
             fs::create_directories(out, ec);
             std::vector<std::string> argv{robot_bin_, "--sim", sim_address_, "--id", std::to_string(i),
                                           "--scenario", scenario_path_, "--seed", std::to_string(scenario_.seed),
-                                          "--out", out};
+                                          "--out", out, "--key", key_file_path(dir_, i)};
             if (chain_) {
-                argv.insert(argv.end(), {"--rpc", nodes_[i].rpc_url(), "--key", key_file_path(dir_, i), "--task-tree",
-                                         natives::task_tree_address().hex()});
+                argv.insert(argv.end(),
+                            {"--rpc", nodes_[i].rpc_url(), "--task-tree", natives::task_tree_address().hex()});
             }
             auto p = Process::start("robot " + std::to_string(i), argv, path("robot-" + std::to_string(i) + ".log"));
             if (!p) return fail_with(p.error().message);
@@ -716,6 +750,7 @@ class Runner {
     std::vector<Process> robots_procs_;
     std::unique_ptr<RpcClient> rpc_;
     std::unique_ptr<proto::Client> control_;
+    proto::Secret control_secret_;
     proto::Welcome welcome_;
 
     Clock::time_point started_ = Clock::now();

@@ -527,43 +527,37 @@ bool Node::wait_head(const std::function<bool(const Header&)>& pred, std::chrono
 
 void Node::run_clock() {
     namespace proto = sim::protocol;
-    const auto connect_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    std::optional<proto::Client> client;
-    while (!stopped_) {
-        auto c = proto::Client::connect(options_.sim->host, options_.sim->port, 2000);
-        if (c) {
-            client.emplace(std::move(*c));
-            break;
-        }
-        if (std::chrono::steady_clock::now() > connect_deadline) {
-            log(LogLevel::kError, "clock: cannot connect to the simulator at " + options_.sim->host + ":" +
-                                      std::to_string(options_.sim->port) + ": " + std::string(to_string(c.error())));
-            return;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    if (!client) return;
     uint32_t id = 0;
     if (key_)
         if (auto i = chain_->signers().index_of(key_->address())) id = static_cast<uint32_t>(*i);
-    auto welcome = client->handshake(proto::Role::kClock, id);
-    if (!welcome) {
-        log(LogLevel::kError,
-            "clock: handshake failed: " + std::string(to_string(welcome.error())) + " " + client->error_text());
+    // The Hello is signed with the signer key: the simulator admits a clock client whose key is a robot's
+    // (PROTOCOL.md, "Authentication"). Connecting is retried for 30 s (the simulator may start later).
+    proto::Credential credential;
+    if (key_) credential = *key_;
+    const std::string where = options_.sim->host + ":" + std::to_string(options_.sim->port);
+    auto joined = proto::Client::join(options_.sim->host, options_.sim->port, proto::Role::kClock, id, 0, credential,
+                                      std::chrono::seconds(30), &stopped_);
+    if (!joined) {
+        if (stopped_) return;
+        const auto& e = joined.error();
+        const std::string what = e.code == proto::ProtocolError::kConnectFailed ? "cannot connect to" : "refused by";
+        log(LogLevel::kError, "clock: " + what + " the simulator at " + where + ": " + std::string(to_string(e.code)) +
+                                  (e.text.empty() ? "" : " (" + e.text + ")"));
         return;
     }
+    proto::Client& client = joined->client;
     log(LogLevel::kInfo, "clock: connected to the simulator as clock client " + std::to_string(id) + ", " +
-                             std::to_string(welcome->ticks_per_slot) + " ticks per slot");
+                             std::to_string(joined->welcome.ticks_per_slot) + " ticks per slot");
     while (!stopped_) {
-        auto m = client->receive(200);
+        auto m = client.receive(200);
         if (!m) {
             if (m.error() == proto::ProtocolError::kTimeout) continue;
             log(m.error() == proto::ProtocolError::kConnectionClosed ? LogLevel::kInfo : LogLevel::kError,
-                "clock: simulator connection ended: " + std::string(to_string(m.error())) + " " + client->error_text());
+                "clock: simulator connection ended: " + std::string(to_string(m.error())) + " " + client.error_text());
             return;
         }
         if (const auto* slot = std::get_if<proto::Slot>(&*m)) {
-            answer_slot(*client, *slot);
+            answer_slot(client, *slot);
         } else if (const auto* end = std::get_if<proto::RunEnded>(&*m)) {
             log(LogLevel::kInfo, "clock: run ended (" + std::string(to_string(end->reason)) + ") at tick " +
                                      std::to_string(end->tick) + "; no more sealing");

@@ -122,26 +122,22 @@ int Robot::start() {
         key_ = *key;
     }
 
-    // The simulator may still be starting: retry the connection until the deadline.
+    // The simulator may still be starting: retry the connection until the deadline. The Hello is signed with the
+    // robot's chain key (PROTOCOL.md, "Authentication"); a simulator started with --no-auth ignores the signature.
     const std::string where = o_.sim_host + ":" + std::to_string(o_.sim_port);
-    const auto deadline = Clock::now() + std::chrono::milliseconds(o_.connect_timeout_ms);
-    for (;;) {
-        auto c = proto::Client::connect(o_.sim_host, o_.sim_port, 2000);
-        if (c) {
-            sim_.emplace(std::move(*c));
-            break;
-        }
-        if (Clock::now() >= deadline) {
-            return error("simulator " + where + ": " + std::string(proto::to_string(c.error())));
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    proto::Credential credential;
+    if (key_) credential = *key_;
+    auto joined = proto::Client::join(o_.sim_host, o_.sim_port, proto::Role::kRobot, o_.id, 0, credential,
+                                      std::chrono::milliseconds(o_.connect_timeout_ms));
+    if (!joined) {
+        const auto& e = joined.error();
+        if (e.code == proto::ProtocolError::kConnectFailed)
+            return error("simulator " + where + ": " + std::string(proto::to_string(e.code)));
+        return error("simulator " + where + " refused robot " + std::to_string(o_.id) + ": " +
+                     (e.text.empty() ? std::string(proto::to_string(e.code)) : e.text));
     }
-    auto w = sim_->handshake(proto::Role::kRobot, o_.id);
-    if (!w) {
-        const std::string why = sim_->error_text().empty() ? std::string(proto::to_string(w.error())) : sim_->error_text();
-        return error("simulator " + where + " refused robot " + std::to_string(o_.id) + ": " + why);
-    }
-    welcome_ = *w;
+    sim_.emplace(std::move(joined->client));
+    welcome_ = joined->welcome;
     auto kind = robot_kind_from_wire(welcome_.robot_type);
     if (!kind) return error("simulator sent unknown robot type " + std::to_string(welcome_.robot_type));
     if (scenario_kind && *scenario_kind != *kind) {

@@ -11,6 +11,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <thread>
 
 namespace swarm::sim::protocol {
 
@@ -161,17 +162,56 @@ Result<Message, ProtocolError> Client::receive(int timeout_ms) {
     }
 }
 
-Result<Welcome, ProtocolError> Client::handshake(Role role, uint32_t id, uint8_t flags, int timeout_ms) {
+Result<Welcome, ProtocolError> Client::handshake(Role role, uint32_t id, uint8_t flags, const Credential& credential,
+                                                 int timeout_ms) {
+    auto first = receive(timeout_ms);
+    if (!first) return fail(first.error());
+    const auto* challenge = std::get_if<Challenge>(&*first);
+    if (!challenge) {
+        if (const auto* notice = std::get_if<ErrorNotice>(&*first))
+            return fail(notice->code == ErrorCode::kBusy ? ProtocolError::kBusy : ProtocolError::kRejected);
+        return fail(ProtocolError::kUnexpectedMessage);
+    }
+    if (challenge->version != kProtocolVersion) {
+        error_text_ = "the simulator speaks protocol version " + std::to_string(challenge->version) + ", this client " +
+                      std::to_string(kProtocolVersion);
+        return fail(ProtocolError::kUnexpectedMessage);
+    }
     Hello h;
     h.role = role;
     h.id = id;
     h.flags = flags;
+    attach_proof(h, credential, challenge->nonce);
     if (auto s = send(Message{h}); !s) return fail(s.error());
     auto m = receive(timeout_ms);
     if (!m) return fail(m.error());
     if (auto* w = std::get_if<Welcome>(&*m)) return *w;
-    if (std::holds_alternative<ErrorNotice>(*m)) return fail(ProtocolError::kRejected);
+    if (const auto* notice = std::get_if<ErrorNotice>(&*m))
+        return fail(notice->code == ErrorCode::kBusy ? ProtocolError::kBusy : ProtocolError::kRejected);
     return fail(ProtocolError::kUnexpectedMessage);
+}
+
+Result<Joined, JoinError> Client::join(const std::string& host, uint16_t port, Role role, uint32_t id, uint8_t flags,
+                                       const Credential& credential, std::chrono::milliseconds patience,
+                                       const std::atomic<bool>* stop) {
+    using SteadyClock = std::chrono::steady_clock;
+    const auto deadline = SteadyClock::now() + patience;
+    JoinError last;
+    for (;;) {
+        auto c = connect(host, port, 2000);
+        if (c) {
+            auto w = c->handshake(role, id, flags, credential);
+            if (w) return Joined{std::move(*c), std::move(*w)};
+            last = {w.error(), c->error_text()};
+            // An eviction while waiting (the simulator closes pending clients under a flood) looks like a close.
+            const bool again = w.error() == ProtocolError::kBusy || w.error() == ProtocolError::kConnectionClosed;
+            if (!again) return fail(std::move(last));
+        } else {
+            last = {c.error(), {}};
+        }
+        if (SteadyClock::now() >= deadline || (stop && stop->load())) return fail(std::move(last));
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
 }
 
 }  // namespace swarm::sim::protocol

@@ -5,13 +5,25 @@
 /// Not thread-safe: one thread per Client (or external locking). Movable, not copyable; the destructor closes the
 /// socket.
 
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <string>
 
+#include "simulator/protocol/auth.hpp"
 #include "simulator/protocol/codec.hpp"
 #include "simulator/protocol/messages.hpp"
 
 namespace swarm::sim::protocol {
+
+class Client;
+struct Joined;
+
+/// Why Client::join gave up: the last error and its text (the simulator's ErrorNotice or the socket error).
+struct JoinError {
+    ProtocolError code = ProtocolError::kConnectFailed;
+    std::string text;
+};
 
 class Client {
   public:
@@ -25,10 +37,21 @@ class Client {
     Client& operator=(const Client&) = delete;
     ~Client();
 
-    /// Sends Hello{role, flags, id} and waits for the Welcome. Fails with kRejected (error_text() holds the
-    /// simulator's reason) when the simulator answers with an ErrorNotice, kUnexpectedMessage on anything else,
-    /// or a socket/decoding error.
-    Result<Welcome, ProtocolError> handshake(Role role, uint32_t id, uint8_t flags = 0, int timeout_ms = 10000);
+    /// Waits for the simulator's Challenge, sends Hello{role, flags, id} with the proof of `credential` for the
+    /// Challenge's nonce (auth.hpp) and waits for the Welcome; `timeout_ms` bounds each of the two waits. Fails with
+    /// kBusy when the simulator answers ErrorNotice kBusy (no room now: try again on a new connection), kRejected
+    /// (error_text() holds the simulator's reason) for any other ErrorNotice, kUnexpectedMessage on anything else
+    /// (a simulator speaking another protocol version), or a socket/decoding error.
+    Result<Welcome, ProtocolError> handshake(Role role, uint32_t id, uint8_t flags = 0,
+                                             const Credential& credential = {}, int timeout_ms = 10000);
+
+    /// Connects to host:port and handshakes, trying again every 100 ms while nobody listens yet (kConnectFailed) or
+    /// the simulator is busy (kBusy), until `patience` has passed or `*stop` (when given) becomes true. Returns
+    /// the connected client and its Welcome; fails at once on a refusal (kRejected: bad id, bad proof, ...) or a
+    /// protocol error, else with the last error when time is up.
+    static Result<Joined, JoinError> join(const std::string& host, uint16_t port, Role role, uint32_t id, uint8_t flags,
+                                          const Credential& credential, std::chrono::milliseconds patience,
+                                          const std::atomic<bool>* stop = nullptr);
 
     /// Sends one message (blocking until the kernel took all of it). Fails with kIoError or kConnectionClosed.
     Result<void, ProtocolError> send(const Message& m);
@@ -60,6 +83,12 @@ class Client {
     bytes out_;
     std::string error_text_;
     int recv_timeout_ms_ = -1;  // the SO_RCVTIMEO currently set; -1: none (block)
+};
+
+/// A client that completed its handshake, and the simulator's Welcome.
+struct Joined {
+    Client client;
+    Welcome welcome;
 };
 
 }  // namespace swarm::sim::protocol

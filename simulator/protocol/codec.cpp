@@ -32,6 +32,8 @@ std::string_view to_string(ProtocolError e) noexcept {
             return "rejected by the simulator";
         case ProtocolError::kUnexpectedMessage:
             return "unexpected message";
+        case ProtocolError::kBusy:
+            return "the simulator is busy (too many connections)";
     }
     return "unknown protocol error";
 }
@@ -46,6 +48,8 @@ std::string_view to_string(MessageType t) noexcept {
             return "ErrorNotice";
         case MessageType::kRunEnded:
             return "RunEnded";
+        case MessageType::kChallenge:
+            return "Challenge";
         case MessageType::kSensorFrame:
             return "SensorFrame";
         case MessageType::kCommand:
@@ -114,6 +118,8 @@ constexpr MessageType kTypeOf<ErrorNotice> = MessageType::kErrorNotice;
 template <>
 constexpr MessageType kTypeOf<RunEnded> = MessageType::kRunEnded;
 template <>
+constexpr MessageType kTypeOf<Challenge> = MessageType::kChallenge;
+template <>
 constexpr MessageType kTypeOf<SensorFrame> = MessageType::kSensorFrame;
 template <>
 constexpr MessageType kTypeOf<Command> = MessageType::kCommand;
@@ -148,6 +154,10 @@ class Writer {
     void str(const std::string& s) {
         u32(static_cast<uint32_t>(s.size()));
         out_.append(reinterpret_cast<const uint8_t*>(s.data()), s.size());
+    }
+    void short_bytes(const bytes& b) {
+        u8(static_cast<uint8_t>(b.size()));
+        out_.append(b.data(), b.size());
     }
 
   private:
@@ -187,6 +197,18 @@ class Reader {
         std::string s(reinterpret_cast<const char*>(in_.data() + pos_), n);
         pos_ += n;
         return s;
+    }
+    // A u8 byte count (at most `max`) and that many bytes.
+    bytes short_bytes(uint8_t max) {
+        const uint8_t n = u8();
+        if (n > max) {
+            set(ProtocolError::kBadValue);
+            return {};
+        }
+        if (!need(n)) return {};
+        bytes b(in_.data() + pos_, n);
+        pos_ += n;
+        return b;
     }
     // A list count: bounded, and not larger than the bytes left could hold (so a hostile count cannot make us
     // reserve memory the frame does not back).
@@ -244,6 +266,11 @@ void put(Writer& w, const Hello& m) {
     w.u8(static_cast<uint8_t>(m.role));
     w.u8(m.flags);
     w.u32(m.id);
+    w.short_bytes(m.proof);
+}
+void put(Writer& w, const Challenge& m) {
+    w.u16(m.version);
+    w.hash(m.nonce);
 }
 void put(Writer& w, const Welcome& m) {
     w.u16(m.version);
@@ -350,6 +377,11 @@ void get(Reader& r, Hello& m) {
     m.role = r.enumeration<Role>(1, 3);
     m.flags = r.u8();
     m.id = r.u32();
+    m.proof = r.short_bytes(kMaxProofBytes);
+}
+void get(Reader& r, Challenge& m) {
+    m.version = r.u16();
+    m.nonce = r.hash();
 }
 void get(Reader& r, Welcome& m) {
     m.version = r.u16();
@@ -513,6 +545,8 @@ Result<Message, ProtocolError> decode(bytes_view body) {
             return decode_as<ErrorNotice>(payload);
         case MessageType::kRunEnded:
             return decode_as<RunEnded>(payload);
+        case MessageType::kChallenge:
+            return decode_as<Challenge>(payload);
         case MessageType::kSensorFrame:
             return decode_as<SensorFrame>(payload);
         case MessageType::kCommand:

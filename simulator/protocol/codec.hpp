@@ -32,6 +32,7 @@ enum class [[nodiscard]] ProtocolError : uint8_t{
     kTimeout = 10,            ///< Client: nothing arrived in time
     kRejected = 11,           ///< Client: the simulator answered Hello with an ErrorNotice
     kUnexpectedMessage = 12,  ///< Client: a message that makes no sense at this point
+    kBusy = 13,               ///< Client: the simulator had no room for another connection (ErrorNotice kBusy)
 };
 
 std::string_view to_string(ProtocolError e) noexcept;
@@ -62,6 +63,10 @@ class FrameReader {
     /// feed() or next(). Fails with kEmptyFrame / kFrameTooLarge on a bad length prefix; the stream cannot be
     /// resynchronised after that, so the caller must drop the connection.
     Result<std::optional<bytes_view>, ProtocolError> next();
+
+    /// Changes the largest accepted frame body from the next frame on (the simulator raises it once a client has
+    /// authenticated).
+    void set_max_frame_bytes(uint32_t max_frame_bytes) noexcept { max_ = max_frame_bytes; }
 
     /// Bytes received but not yet returned as frames.
     size_t buffered() const noexcept { return buf_.size() - pos_; }

@@ -13,8 +13,9 @@
 
 namespace swarm::sim::protocol {
 
-/// Bumped on any incompatible change to a frame or message layout.
-inline constexpr uint16_t kProtocolVersion = 1;
+/// Bumped on any incompatible change to a frame or message layout. Version 2 added the Challenge and the Hello's
+/// proof (client authentication, auth.hpp).
+inline constexpr uint16_t kProtocolVersion = 2;
 
 /// Largest accepted frame body (type byte + payload). A longer length prefix closes the connection.
 inline constexpr uint32_t kMaxFrameBytes = 1u << 20;
@@ -24,6 +25,9 @@ inline constexpr uint32_t kMaxStringBytes = 256u * 1024;
 
 /// Largest landmark list in a SensorFrame or LandmarkList.
 inline constexpr uint32_t kMaxLandmarks = 4096;
+
+/// Largest Hello.proof (a 65-byte signature; a MAC is 32 bytes).
+inline constexpr uint8_t kMaxProofBytes = 65;
 
 /// What a connection is for (declared in Hello).
 enum class Role : uint8_t {
@@ -41,6 +45,7 @@ enum class MessageType : uint8_t {
     kWelcome = 2,
     kErrorNotice = 3,
     kRunEnded = 4,
+    kChallenge = 5,
     kSensorFrame = 16,
     kCommand = 17,
     kSlot = 32,
@@ -54,12 +59,20 @@ enum class MessageType : uint8_t {
     kClientEvent = 53,
 };
 
-/// client -> simulator, first frame of every connection.
+/// simulator -> client, the first frame of every connection: the nonce the client's Hello proof must cover.
+struct Challenge {
+    uint16_t version = kProtocolVersion;
+    Hash nonce;  ///< 32 random bytes, fresh for each connection
+    friend bool operator==(const Challenge&, const Challenge&) = default;
+};
+
+/// client -> simulator, the answer to the Challenge.
 struct Hello {
     uint16_t version = kProtocolVersion;
     Role role = Role::kRobot;
     uint8_t flags = 0;
     uint32_t id = 0;  ///< robot id for kRobot (0-based); node index for kClock (informational); 0 for kControl
+    bytes proof;      ///< auth.hpp: a 65-byte signature (robot, clock), a 32-byte MAC (control) or empty
     friend bool operator==(const Hello&, const Hello&) = default;
 };
 
@@ -91,6 +104,8 @@ enum class ErrorCode : uint16_t {
     kTimeout = 6,       ///< no Hello, Command or SlotDone in time
     kBadTick = 7,       ///< a Command for another tick than the current one
     kRunEnded = 8,      ///< the run is over
+    kAuthFailed = 9,    ///< the Hello's proof is missing or wrong, or the role is closed to this client
+    kBusy = 10,         ///< too many connections; try again later
 };
 
 /// simulator -> client: why the connection is being closed. The simulator closes right after sending it.
@@ -253,8 +268,9 @@ struct ClientEvent {
     friend bool operator==(const ClientEvent&, const ClientEvent&) = default;
 };
 
-using Message = std::variant<Hello, Welcome, ErrorNotice, RunEnded, SensorFrame, Command, Slot, SlotDone, SlotReport,
-                             ConfirmLandmark, QueryLandmarks, LandmarkList, LandmarkEvent, Stop, ClientEvent>;
+using Message =
+    std::variant<Hello, Welcome, ErrorNotice, RunEnded, Challenge, SensorFrame, Command, Slot, SlotDone, SlotReport,
+                 ConfirmLandmark, QueryLandmarks, LandmarkList, LandmarkEvent, Stop, ClientEvent>;
 
 /// The wire type of a message.
 MessageType type_of(const Message& m) noexcept;

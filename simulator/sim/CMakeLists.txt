@@ -2,6 +2,7 @@
 swarm_library(NAME simulator_sim
     SOURCES server.cpp truth.cpp cli.cpp
     DEPS swarm::simulator::scenario swarm::simulator::protocol swarm::simulator::world CLI11::CLI11 Threads::Threads
+         nlohmann_json::nlohmann_json
     EXCEPTIONS)
 
 swarm_executable(NAME swarm-sim SOURCES main.cpp DEPS swarm::simulator::sim)

@@ -1,7 +1,10 @@
 #include "simulator/sim/cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <string>
 
 #include "simulator/scenario/scenario.hpp"
@@ -14,6 +17,29 @@ namespace {
 
 int code(ExitCode c) {
     return static_cast<int>(c);
+}
+
+// --robot-addresses: a JSON array of "0x.." addresses, robot i's at index i (what `swarm genesis` writes as
+// robot-addresses.json).
+Result<std::vector<Address>> load_robot_addresses(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return fail_msg("--robot-addresses " + path + ": cannot read the file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    const auto doc = nlohmann::json::parse(text.str(), nullptr, false);
+    if (doc.is_discarded() || !doc.is_array())
+        return fail_msg("--robot-addresses " + path + ": not a JSON array of addresses");
+    std::vector<Address> out;
+    for (size_t i = 0; i < doc.size(); ++i) {
+        const auto& v = doc[i];
+        std::optional<Address> a;
+        if (v.is_string()) a = Address::from_hex(v.get<std::string>());
+        if (!a)
+            return fail_msg("--robot-addresses " + path + ": entry " + std::to_string(i) +
+                            " is not a 20-byte hex address");
+        out.push_back(*a);
+    }
+    return out;
 }
 
 int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
@@ -33,6 +59,9 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     bool validate_only = false;
     bool print_scenario = false;
     bool quiet = false;
+    std::string robot_addresses_path;
+    std::string control_secret_path;
+    bool no_auth = false;
 
     app.add_option("--scenario", scenario_path,
                    "scenario JSON file (scenarios/README.md); without it the built-in defaults, i.e. the small arena");
@@ -49,6 +78,12 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
     app.add_flag("--validate", validate_only, "only check the scenario (and overrides), then exit");
     app.add_flag("--print-scenario", print_scenario, "print the normalized scenario JSON (all defaults filled in)");
     app.add_flag("--quiet", quiet, "no log lines on stderr");
+    app.add_option("--robot-addresses", robot_addresses_path,
+                   "JSON array of the robots' chain addresses (robot i at index i): robots and nodes must sign their "
+                   "Hello with these keys");
+    app.add_option("--control-secret-file", control_secret_path,
+                   "file (mode 0600) with the 64-hex-digit control secret; without it no control client is accepted");
+    app.add_flag("--no-auth", no_auth, "accept every client as what its Hello claims (no keys, no secret)");
 
     try {
         app.parse(argc, argv);
@@ -93,12 +128,48 @@ int run_cli(int argc, char** argv, std::ostream& out, std::ostream& err) {
         return code(ExitCode::kOk);
     }
 
+    ClientAuth auth;
+    if (no_auth) {
+        if (!robot_addresses_path.empty() || !control_secret_path.empty()) {
+            err << "swarm-sim: --no-auth excludes --robot-addresses and --control-secret-file\n";
+            return code(ExitCode::kBadInput);
+        }
+    } else {
+        if (robot_addresses_path.empty()) {
+            err << "swarm-sim: clients must authenticate: give --robot-addresses FILE (and --control-secret-file "
+                   "FILE for a control client), or --no-auth to accept any local client\n";
+            return code(ExitCode::kBadInput);
+        }
+        auto list = load_robot_addresses(robot_addresses_path);
+        if (!list) {
+            err << "swarm-sim: " << list.error().message << '\n';
+            return code(ExitCode::kBadInput);
+        }
+        if (list->size() < scenario.robot_count()) {
+            err << "swarm-sim: --robot-addresses " << robot_addresses_path << " has " << list->size()
+                << " addresses, fewer than the scenario's " << scenario.robot_count() << " robots\n";
+            return code(ExitCode::kBadInput);
+        }
+        auth.required = true;
+        auth.robot_addresses = std::move(*list);
+        if (!control_secret_path.empty()) {
+            auto secret = protocol::load_secret_file(control_secret_path);
+            if (!secret) {
+                err << "swarm-sim: --control-secret-file: " << secret.error().message << '\n';
+                return code(ExitCode::kBadInput);
+            }
+            auth.control_secret = *secret;
+        }
+    }
     ServerOptions opts;
     opts.host = host;
     opts.port = port;
     opts.truth_path = truth_out;
     opts.handle_signals = true;
     opts.log = quiet ? nullptr : &err;
+    opts.auth = std::move(auth);
+    if (opts.log && !opts.auth.required)
+        err << "swarm-sim: --no-auth: any local process may join as any robot, node or control client\n";
     auto server = Server::create(scenario, opts);
     if (!server) {
         err << "swarm-sim: " << server.error().message << '\n';

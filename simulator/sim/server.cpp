@@ -8,6 +8,7 @@
 #include <deque>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "simulator/protocol/codec.hpp"
 #include "simulator/sim/truth.hpp"
@@ -20,10 +21,16 @@ using asio::ip::tcp;
 using SteadyClock = std::chrono::steady_clock;
 
 namespace {
-constexpr auto kHelloTimeout = std::chrono::seconds(10);
 constexpr auto kCloseGrace = std::chrono::seconds(2);
 // A client that stops reading would make us buffer frames without bound (realtime mode keeps sending).
 constexpr size_t kMaxPendingWriteBytes = 16u << 20;
+// Before its Hello a client may send nothing longer than a Hello (75 bytes with a signature): an unauthenticated
+// connection cannot make us buffer more than one read.
+constexpr uint32_t kMaxFrameBytesBeforeHello = 128;
+// Lines about unauthenticated clients (refused, evicted, timed out) per second; the rest are counted.
+constexpr uint32_t kLimitedLogLinesPerSecond = 20;
+// After a failed accept (out of descriptors, say) wait this long instead of spinning.
+constexpr auto kAcceptRetryDelay = std::chrono::milliseconds(100);
 }  // namespace
 
 // One client connection. Owned by Impl::conns; Asio handlers hold extra references while they are pending.
@@ -31,7 +38,10 @@ struct Conn : std::enable_shared_from_this<Conn> {
     enum class State { kHello, kActive, kClosing, kClosed };
 
     Conn(tcp::socket s, uint64_t serial_number)
-        : socket(std::move(s)), hello_timer(socket.get_executor()), serial(serial_number) {}
+        : socket(std::move(s)),
+          hello_timer(socket.get_executor()),
+          serial(serial_number),
+          reader(kMaxFrameBytesBeforeHello) {}
 
     std::string name() const {
         if (state == State::kHello) return "client #" + std::to_string(serial);
@@ -39,7 +49,8 @@ struct Conn : std::enable_shared_from_this<Conn> {
             case proto::Role::kRobot:
                 return "robot " + std::to_string(id);
             case proto::Role::kClock:
-                return "clock client " + std::to_string(id) + " (#" + std::to_string(serial) + ")";
+                return "clock client " + std::to_string(id) + " (#" + std::to_string(serial) +
+                       (clock_robot ? ", robot " + std::to_string(*clock_robot) + "'s node)" : ")");
             case proto::Role::kControl:
                 return std::string(barrier ? "barrier " : "") + "control client #" + std::to_string(serial);
         }
@@ -53,6 +64,8 @@ struct Conn : std::enable_shared_from_this<Conn> {
     proto::Role role = proto::Role::kRobot;
     uint32_t id = 0;
     bool barrier = false;  // takes part in the lockstep slot barrier
+    Hash nonce;            // the Challenge's nonce, which the Hello's proof must cover
+    std::optional<uint32_t> clock_robot;  // an authenticated clock client: the robot whose key it signed with
     proto::FrameReader reader;
     std::array<uint8_t, 16384> rbuf{};
     bytes pending;
@@ -79,10 +92,17 @@ struct Server::Impl {
           tick_timer(io),
           connect_timer(io),
           grace_timer(io),
+          accept_retry_timer(io),
           robots(scenario.robot_count(), nullptr),
+          clocks(std::max<size_t>(scenario.robot_count(), opts.auth.robot_addresses.size()), nullptr),
           commands(scenario.robot_count()),
           ticks_per_slot(scenario.ticks_per_slot()),
-          lockstep(scenario.clock.mode == ClockMode::kLockstep) {}
+          lockstep(scenario.clock.mode == ClockMode::kLockstep),
+          max_clients(opts.max_clients ? opts.max_clients
+                                       : 2 * scenario.robot_count() + scenario.clock.clock_clients + 8) {
+        for (uint32_t i = 0; i < opts.auth.robot_addresses.size(); ++i)
+            address_index.emplace(opts.auth.robot_addresses[i], i);
+    }
 
     // ---- logging ----
     void log(const std::string& line) {
@@ -90,27 +110,73 @@ struct Server::Impl {
     }
     std::string at_tick() const { return " (tick " + std::to_string(world.tick()) + ")"; }
 
+    // For lines an outsider can cause by the thousand (refused, evicted or idle unauthenticated connections): at
+    // most kLimitedLogLinesPerSecond a second, the rest counted and summed up in the next window.
+    void log_limited(const std::string& line) {
+        const auto now = SteadyClock::now();
+        if (now - limited_window_start >= std::chrono::seconds(1)) {
+            flush_limited_log();
+            limited_window_start = now;
+        }
+        if (limited_lines < kLimitedLogLinesPerSecond) {
+            ++limited_lines;
+            log(line);
+        } else {
+            ++limited_suppressed;
+        }
+    }
+    void flush_limited_log() {
+        if (limited_suppressed > 0)
+            log(std::to_string(limited_suppressed) + " more lines about unauthenticated clients left out (at most " +
+                std::to_string(kLimitedLogLinesPerSecond) + " a second)");
+        limited_lines = 0;
+        limited_suppressed = 0;
+    }
+
     // ---- connection plumbing ----
     void start_accept() {
         acceptor.async_accept([this](const asio::error_code& ec, tcp::socket sock) {
             if (phase == Phase::kEnded || !acceptor.is_open()) return;
             if (ec) {
-                log("accept failed: " + ec.message());
-            } else {
-                asio::error_code ignored;
-                sock.set_option(tcp::no_delay(true), ignored);
-                auto c = std::make_shared<Conn>(std::move(sock), next_serial++);
-                conns.emplace(c->serial, c);
-                c->hello_timer.expires_after(kHelloTimeout);
-                c->hello_timer.async_wait([this, weak = std::weak_ptr<Conn>(c)](const asio::error_code& e) {
-                    auto conn = weak.lock();
-                    if (!e && conn && conn->state == Conn::State::kHello)
-                        drop(*conn, proto::ErrorCode::kTimeout, "no Hello within 10 s");
+                log_limited("accept failed: " + ec.message());
+                accept_retry_timer.expires_after(kAcceptRetryDelay);
+                accept_retry_timer.async_wait([this](const asio::error_code& e) {
+                    if (!e) start_accept();
                 });
-                read(c);
+                return;
             }
+            on_accept(std::move(sock));
             start_accept();
         });
+    }
+
+    void on_accept(tcp::socket sock) {
+        asio::error_code ignored;
+        sock.set_option(tcp::no_delay(true), ignored);
+        auto c = std::make_shared<Conn>(std::move(sock), next_serial++);
+        conns.emplace(c->serial, c);
+        pending.insert(c->serial);
+        auto nonce = proto::random_nonce();
+        if (!nonce) return drop(*c, proto::ErrorCode::kBusy, "cannot make a challenge: " + nonce.error().message);
+        c->nonce = *nonce;
+        send(*c, proto::Challenge{proto::kProtocolVersion, c->nonce});
+        const uint32_t timeout_ms = opts.handshake_timeout_ms;
+        c->hello_timer.expires_after(std::chrono::milliseconds(timeout_ms));
+        c->hello_timer.async_wait([this, timeout_ms, weak = std::weak_ptr<Conn>(c)](const asio::error_code& e) {
+            auto conn = weak.lock();
+            if (!e && conn && conn->state == Conn::State::kHello)
+                drop(*conn, proto::ErrorCode::kTimeout, "no Hello within " + std::to_string(timeout_ms) + " ms");
+        });
+        // Too many connections waiting for their Hello: the oldest goes, so that idle sockets cannot lock out a
+        // client that answers its challenge at once.
+        if (pending.size() > opts.max_pending_clients) {
+            const auto oldest = conns.find(*pending.begin());
+            if (oldest != conns.end())
+                drop(*oldest->second, proto::ErrorCode::kBusy,
+                     "evicted: more than " + std::to_string(opts.max_pending_clients) +
+                         " connections are waiting for their Hello");
+        }
+        if (c->state == Conn::State::kHello) read(c);
     }
 
     void read(const ConnPtr& c) {
@@ -130,6 +196,12 @@ struct Server::Impl {
                 }
                 if (!*body) break;
                 auto msg = proto::decode(**body);
+                if (!msg && c->state == Conn::State::kHello && hello_of_other_version(**body)) {
+                    drop(*c, proto::ErrorCode::kVersionMismatch,
+                         "protocol version " + std::to_string((**body)[1] | ((**body)[2] << 8)) +
+                             ", this simulator speaks " + std::to_string(proto::kProtocolVersion));
+                    return;
+                }
                 if (!msg) {
                     const auto type = static_cast<proto::MessageType>((**body)[0]);
                     drop(*c, proto::ErrorCode::kMalformedFrame,
@@ -142,6 +214,13 @@ struct Server::Impl {
             }
             read(c);
         });
+    }
+
+    // A Hello frame that does not decode but names another protocol version (an older client whose Hello had
+    // other fields): worth a kVersionMismatch rather than a bare decoding error.
+    static bool hello_of_other_version(bytes_view body) {
+        if (body.size() < 3 || body[0] != static_cast<uint8_t>(proto::MessageType::kHello)) return false;
+        return (body[1] | (body[2] << 8)) != proto::kProtocolVersion;
     }
 
     void flush(Conn& c) {
@@ -196,6 +275,7 @@ struct Server::Impl {
         c.socket.shutdown(tcp::socket::shutdown_both, ignored);
         c.socket.close(ignored);
         c.hello_timer.cancel();
+        pending.erase(c.serial);
         auto it = conns.find(c.serial);
         if (it != conns.end()) {
             asio::post(io, [keep = std::move(it->second)] {});
@@ -207,8 +287,14 @@ struct Server::Impl {
     // We close the client: tell it why, then close once the notice is written.
     void drop(Conn& c, proto::ErrorCode code, const std::string& reason) {
         if (c.state == Conn::State::kClosing || c.state == Conn::State::kClosed) return;
-        log("closing " + c.name() + ": " + reason + at_tick());
+        const std::string line = "closing " + c.name() + ": " + reason + at_tick();
+        if (c.state == Conn::State::kHello)
+            log_limited(line);
+        else
+            log(line);
+        pending.erase(c.serial);
         const bool was_active = c.state == Conn::State::kActive;
+        if (was_active) --active_clients;
         proto::append_frame(c.pending, proto::ErrorNotice{code, reason});
         c.state = Conn::State::kClosing;
         if (was_active) detach(c, reason);
@@ -219,7 +305,12 @@ struct Server::Impl {
     void lost(Conn& c, const std::string& reason) {
         if (c.state == Conn::State::kClosed) return;
         const bool was_active = c.state == Conn::State::kActive;
-        if (c.state != Conn::State::kClosing) log(c.name() + " disconnected: " + reason + at_tick());
+        if (was_active) --active_clients;
+        if (c.state == Conn::State::kHello)
+            log_limited(c.name() + " disconnected before its Hello: " + reason + at_tick());
+        else if (c.state != Conn::State::kClosing)
+            log(c.name() + " disconnected: " + reason + at_tick());
+        pending.erase(c.serial);
         c.state = Conn::State::kClosing;
         if (was_active) detach(c, reason);
         finalize(c);
@@ -239,6 +330,7 @@ struct Server::Impl {
             counts = true;
             if (running && truth) truth->robot_disconnected(world, world.tick(), c.id);
         }
+        if (c.clock_robot && clocks[*c.clock_robot] == &c) clocks[*c.clock_robot] = nullptr;
         if (c.barrier) {
             auto it = std::find(round_members.begin(), round_members.end(), &c);
             if (it != round_members.end()) round_members.erase(it);
@@ -319,6 +411,10 @@ struct Server::Impl {
         const uint8_t allowed_flags = h.role == proto::Role::kControl ? proto::kHelloFlagSlotBarrier : 0;
         if (h.flags & ~allowed_flags)
             return drop(c, proto::ErrorCode::kMalformedFrame, "unknown Hello flags " + std::to_string(h.flags));
+        if (active_clients >= max_clients)
+            return drop(c, proto::ErrorCode::kBusy,
+                        "no room: " + std::to_string(active_clients) + " clients are connected (the cap)");
+        // The cheap checks first: a squatter on a connected id costs no signature recovery.
         if (h.role == proto::Role::kRobot) {
             if (h.id >= robots.size())
                 return drop(c, proto::ErrorCode::kBadRobotId,
@@ -327,8 +423,16 @@ struct Server::Impl {
             if (robots[h.id])
                 return drop(c, proto::ErrorCode::kRobotIdTaken,
                             "robot " + std::to_string(h.id) + " is already connected");
-            robots[h.id] = &c;
         }
+        if (opts.auth.required) {
+            std::string refused = authenticate(c, h);
+            if (!refused.empty()) return drop(c, proto::ErrorCode::kAuthFailed, refused);
+        }
+        if (h.role == proto::Role::kRobot) robots[h.id] = &c;
+        if (c.clock_robot) clocks[*c.clock_robot] = &c;
+        pending.erase(c.serial);
+        ++active_clients;
+        c.reader.set_max_frame_bytes(proto::kMaxFrameBytes);
         c.state = Conn::State::kActive;
         c.role = h.role;
         c.id = h.id;
@@ -352,6 +456,48 @@ struct Server::Impl {
         if (c.role == proto::Role::kRobot || c.barrier)
             broadcast_control(proto::ClientEvent{world.tick(), proto::ClientEventKind::kConnected, c.role, c.id, {}});
         if (phase == Phase::kWaiting) maybe_start();
+    }
+
+    // Checks the Hello's proof against what the role needs (PROTOCOL.md, "Authentication"); sets c.clock_robot
+    // for a clock client. Returns why the client is refused, empty when it may join.
+    std::string authenticate(Conn& c, const proto::Hello& h) {
+        const ClientAuth& auth = opts.auth;
+        switch (h.role) {
+            case proto::Role::kRobot: {
+                const std::string who = "robot " + std::to_string(h.id);
+                if (h.proof.size() != proto::kSignatureProofBytes)
+                    return who + ": the Hello carries no signature (a robot signs it with its chain key)";
+                auto signer = proto::proof_signer(c.nonce, h);
+                if (!signer) return who + ": bad signature (" + std::string(to_string(signer.error())) + ")";
+                if (*signer != auth.robot_addresses[h.id])
+                    return who + ": signed by " + signer->hex() + ", not by robot " + std::to_string(h.id) +
+                           "'s key (" + auth.robot_addresses[h.id].hex() + ")";
+                return {};
+            }
+            case proto::Role::kClock: {
+                if (h.proof.size() != proto::kSignatureProofBytes)
+                    return "clock client: the Hello carries no signature (a node signs it with its signer key)";
+                auto signer = proto::proof_signer(c.nonce, h);
+                if (!signer) return "clock client: bad signature (" + std::string(to_string(signer.error())) + ")";
+                const auto it = address_index.find(*signer);
+                if (it == address_index.end())
+                    return "clock client: signed by " + signer->hex() + ", which is no robot's key";
+                if (clocks[it->second])
+                    return "clock client: robot " + std::to_string(it->second) + "'s node (" + signer->hex() +
+                           ") is already connected";
+                c.clock_robot = it->second;
+                return {};
+            }
+            case proto::Role::kControl:
+                if (!auth.control_secret)
+                    return "control client: this simulator accepts none (it was started without a control secret)";
+                if (h.proof.size() != proto::kMacProofBytes)
+                    return "control client: the Hello carries no MAC of the control secret";
+                if (!proto::mac_proof_matches(*auth.control_secret, c.nonce, h))
+                    return "control client: wrong MAC (not made with this run's control secret)";
+                return {};
+        }
+        return "unknown role";
     }
 
     void on_command(Conn& c, const proto::Command& cmd) {
@@ -723,6 +869,8 @@ struct Server::Impl {
         watchdog.cancel();
         tick_timer.cancel();
         connect_timer.cancel();
+        accept_retry_timer.cancel();
+        flush_limited_log();
         const proto::RunEnded msg{reason, world.tick()};
         std::vector<ConnPtr> all;
         for (auto& [serial, c] : conns) all.push_back(c);
@@ -756,10 +904,18 @@ struct Server::Impl {
     asio::steady_timer tick_timer;
     asio::steady_timer connect_timer;
     asio::steady_timer grace_timer;
+    asio::steady_timer accept_retry_timer;
 
     std::map<uint64_t, ConnPtr> conns;  // serial order: deterministic iteration
+    std::set<uint64_t> pending;         // serials of the connections still waiting for their Hello, oldest first
     uint64_t next_serial = 1;
     std::vector<Conn*> robots;  // by robot id; nullptr when not connected
+    std::vector<Conn*> clocks;  // by robot id: its node's authenticated clock connection; nullptr when none
+    std::map<Address, uint32_t> address_index;  // robot address -> robot id (authentication)
+    size_t active_clients = 0;                  // connections that completed their Hello
+    SteadyClock::time_point limited_window_start;
+    uint32_t limited_lines = 0;
+    uint64_t limited_suppressed = 0;
 
     std::ofstream truth_file;
     std::unique_ptr<TruthWriter> truth;
@@ -773,6 +929,7 @@ struct Server::Impl {
 
     uint64_t ticks_per_slot;
     bool lockstep;
+    uint32_t max_clients;
     uint64_t barrier_tick = 0;
     uint64_t slot_number = 0;
     proto::SlotPhase slot_phase = proto::SlotPhase::kSync;
@@ -798,6 +955,16 @@ Server::~Server() = default;
 
 Result<std::unique_ptr<Server>> Server::create(const Scenario& scenario, ServerOptions options) {
     if (auto v = validate(scenario); !v) return fail(v.error());
+    if (options.auth.required) {
+        const auto& list = options.auth.robot_addresses;
+        if (list.size() < scenario.robot_count())
+            return fail_msg("the robot address list has " + std::to_string(list.size()) +
+                            " addresses, fewer than the scenario's " + std::to_string(scenario.robot_count()) +
+                            " robots");
+        std::set<Address> seen(list.begin(), list.end());
+        if (seen.size() != list.size()) return fail_msg("the robot address list names an address twice");
+    }
+    if (options.max_pending_clients == 0) return fail_msg("max_pending_clients must be at least 1");
     auto config = make_world_config(scenario);
     if (!config) return fail(config.error());
     auto world = World::create(std::move(*config));

@@ -8,7 +8,7 @@ swarm_test(NAME simulator_scenario_test
     DEPS swarm::simulator::scenario
     TIMEOUT 60)
 swarm_test(NAME simulator_protocol_test
-    SOURCES protocol_test.cpp
+    SOURCES protocol_test.cpp auth_test.cpp
     DEPS swarm::simulator::protocol swarm::simulator::world
     TIMEOUT 60)
 swarm_test(NAME simulator_truth_test
@@ -25,6 +25,17 @@ swarm_test(NAME simulator_integration_test
 if(TARGET simulator_integration_test)
     target_compile_definitions(simulator_integration_test PRIVATE SWARM_SIM_BINARY="$<TARGET_FILE:swarm-sim>")
     add_dependencies(simulator_integration_test swarm-sim)
+endif()
+
+# Attacks on the real swarm-sim binary started with authentication (PROTOCOL.md, "Authentication").
+swarm_test(NAME simulator_attack_test
+    SOURCES sim_attack_test.cpp
+    DEPS swarm::simulator::protocol swarm::simulator::world swarm::vm::crypto Threads::Threads
+    LABELS integration
+    TIMEOUT 240)
+if(TARGET simulator_attack_test)
+    target_compile_definitions(simulator_attack_test PRIVATE SWARM_SIM_BINARY="$<TARGET_FILE:swarm-sim>")
+    add_dependencies(simulator_attack_test swarm-sim)
 endif()
 
 # Benchmarks (not run by CTest; figures in simulator/README.md).

@@ -4,6 +4,7 @@
 #include <limits>
 #include <vector>
 
+#include "simulator/protocol/auth.hpp"
 #include "simulator/protocol/codec.hpp"
 #include "simulator/protocol/messages.hpp"
 #include "simulator/world/rng.hpp"
@@ -56,7 +57,10 @@ std::vector<Message> samples() {
     LandmarkList list;
     list.tick = 40;
     list.landmarks = {{0, 0, 0.5, 0.5, 0, 0}, {4, 1, 1.5, 1.25, 30, 1}};
-    return {Hello{kProtocolVersion, Role::kControl, kHelloFlagSlotBarrier, 0},
+    Hello signed_hello{kProtocolVersion, Role::kRobot, 0, 7, bytes(kSignatureProofBytes, 0xab)};
+    return {Hello{kProtocolVersion, Role::kControl, kHelloFlagSlotBarrier, 0, {}},
+            signed_hello,
+            Challenge{kProtocolVersion, hash_of(0x5a)},
             w,
             ErrorNotice{ErrorCode::kBadTick, "Command for tick 3, expected 4"},
             RunEnded{EndReason::kClientLost, 777},
@@ -137,11 +141,18 @@ TEST(ProtocolTest, UnknownTypeAndEmptyBodyAreErrors) {
 }
 
 TEST(ProtocolTest, BadFieldValuesAreErrors) {
-    bytes hello = body_of(Hello{1, Role::kRobot, 0, 0});
+    bytes hello = body_of(Hello{kProtocolVersion, Role::kRobot, 0, 0, {}});
     hello[3] = 9;  // role
     auto r = decode(hello);
     ASSERT_FALSE(r);
     EXPECT_EQ(r.error(), ProtocolError::kBadValue);
+    // A proof longer than a signature is refused before its bytes are read.
+    bytes long_proof = body_of(Hello{kProtocolVersion, Role::kRobot, 0, 0, bytes(kMaxProofBytes, 1)});
+    long_proof[9] = kMaxProofBytes + 1;
+    long_proof.push_back(1);
+    auto p = decode(long_proof);
+    ASSERT_FALSE(p);
+    EXPECT_EQ(p.error(), ProtocolError::kBadValue);
 
     const double nan = std::numeric_limits<double>::quiet_NaN();
     auto c = decode(body_of(Command{1, nan, 0}));

@@ -148,7 +148,7 @@ TEST(ServerTest, MalformedClientsAreClosedAndTheRunGoesOn) {
     EXPECT_EQ(expect_closed_with(unknown).code, proto::ErrorCode::kMalformedFrame);
 
     proto::Client truncated = connect(srv.port());
-    send_raw(truncated, raw_frame({1, 1, 0}));  // Hello cut after the version
+    send_raw(truncated, raw_frame({1, proto::kProtocolVersion, 0}));  // Hello cut after the version
     EXPECT_EQ(expect_closed_with(truncated).code, proto::ErrorCode::kMalformedFrame);
 
     proto::Client no_hello = connect(srv.port());

@@ -204,11 +204,10 @@ TEST(SimBinaryTest, FifteenRobotsTenThousandTicksTwiceGiveIdenticalOutput) {
     DriveResult results[2];
     for (int run = 0; run < 2; ++run) {
         truth[run] = temp_path("truth-" + std::to_string(run) + ".csv");
-        auto sim =
-            SimProcess::start(kBinary,
-                              {"--scenario", relocating, "--port", "0", "--duration-ticks", "10000",
-                               "--sample-every", "1", "--clock-clients", "1", "--truth-out", truth[run]},
-                              temp_path("stderr-" + std::to_string(run) + ".log"));
+        auto sim = SimProcess::start(kBinary,
+                                     {"--scenario", relocating, "--no-auth", "--port", "0", "--duration-ticks", "10000",
+                                      "--sample-every", "1", "--clock-clients", "1", "--truth-out", truth[run]},
+                                     temp_path("stderr-" + std::to_string(run) + ".log"));
         ASSERT_TRUE(sim);
         const uint16_t port = sim->read_port();
         ASSERT_NE(port, 0) << sim->stderr_text();
@@ -270,7 +269,7 @@ TEST(SimBinaryTest, ValidateNamesTheBadField) {
 
 TEST(SimBinaryTest, SigtermWhileWaitingShutsDownCleanly) {
     const std::string truth = temp_path("sigterm.jsonl");
-    auto sim = SimProcess::start(kBinary, {"--scenario", scenario("tiny.json"), "--truth-out", truth},
+    auto sim = SimProcess::start(kBinary, {"--scenario", scenario("tiny.json"), "--no-auth", "--truth-out", truth},
                                  temp_path("sigterm.log"));
     ASSERT_TRUE(sim);
     ASSERT_NE(sim->read_port(), 0);
@@ -283,8 +282,9 @@ TEST(SimBinaryTest, SigtermWhileWaitingShutsDownCleanly) {
 }
 
 TEST(SimBinaryTest, SigintWhileRunningEndsEveryConnection) {
-    auto sim = SimProcess::start(kBinary, {"--scenario", scenario("tiny.json"), "--duration-ticks", "1000000"},
-                                 temp_path("sigint.log"));
+    auto sim =
+        SimProcess::start(kBinary, {"--scenario", scenario("tiny.json"), "--no-auth", "--duration-ticks", "1000000"},
+                          temp_path("sigint.log"));
     ASSERT_TRUE(sim);
     const uint16_t port = sim->read_port();
     ASSERT_NE(port, 0);

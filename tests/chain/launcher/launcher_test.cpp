@@ -166,8 +166,17 @@ TEST(GenesisWriterTest, WritesGenesisAndKeyFiles) {
         ASSERT_TRUE(pk);
         EXPECT_EQ(pk->address().hex(), key["address"].get<std::string>());
         EXPECT_EQ(pk->address(), plan->robots[i].address);
-        EXPECT_EQ(fs::status(path).permissions() & fs::perms::others_read, fs::perms::none);
+        EXPECT_EQ(fs::status(path).permissions() & (fs::perms::group_all | fs::perms::others_all), fs::perms::none);
     }
+    // The simulator's --robot-addresses list: robot i's address at index i.
+    std::ifstream a(robot_addresses_path(dir));
+    const json addresses = json::parse(a);
+    ASSERT_EQ(addresses.size(), 2u);
+    for (uint32_t i = 0; i < 2; ++i) EXPECT_EQ(addresses[i].get<std::string>(), plan->robots[i].address.hex());
+    // Rewriting narrows a key file that had become readable by others before a byte of it is written.
+    fs::permissions(key_file_path(dir, 0), fs::perms::others_read, fs::perm_options::add);
+    ASSERT_TRUE(write_genesis(*plan, dir));
+    EXPECT_EQ(fs::status(key_file_path(dir, 0)).permissions() & fs::perms::others_all, fs::perms::none);
     EXPECT_NE(describe(*plan, dir).find("robot 1"), std::string::npos);
     fs::remove_all(dir);
 }

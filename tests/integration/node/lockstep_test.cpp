@@ -41,8 +41,13 @@ void write_scenario(const fs::path& path) {
 void run_once(RunResult& out, size_t nodes = 3) {
     Devnet net({.signers = 3, .senders = 3, .period_s = 1, .interval_ms = 0, .genesis_timestamp = 1'700'000'000});
     write_scenario(net.dir.path() / "scenario.json");
+    // Authenticated: the robot signs with signer 0's key (it is robot 0), each node with its signer key.
+    json addresses = json::array();
+    for (const auto& k : net.signer_keys) addresses.push_back(k.address().hex());
+    std::ofstream(net.dir.path() / "robot-addresses.json") << addresses.dump();
     Process sim({SWARM_SIM_BINARY, "--scenario", (net.dir.path() / "scenario.json").string(), "--port", "0", "--mode",
-                 "lockstep", "--clock-clients", std::to_string(nodes)},
+                 "lockstep", "--clock-clients", std::to_string(nodes), "--robot-addresses",
+                 (net.dir.path() / "robot-addresses.json").string()},
                 net.dir.path() / "sim.log");
     auto listening = sim.wait_line("listening ", after(seconds(10)));
     ASSERT_TRUE(listening) << sim.stderr_text();
@@ -68,7 +73,7 @@ void run_once(RunResult& out, size_t nodes = 3) {
 
     auto robot = proto::Client::connect("127.0.0.1", sim_port);
     ASSERT_TRUE(robot);
-    auto welcome = robot->handshake(proto::Role::kRobot, 0);
+    auto welcome = robot->handshake(proto::Role::kRobot, 0, 0, net.signer_keys[0]);
     ASSERT_TRUE(welcome) << robot->error_text() << "\n" << sim.stderr_text();
     ASSERT_EQ(welcome->ticks_per_slot, kTicksPerSlot);
 
@@ -107,6 +112,7 @@ void run_once(RunResult& out, size_t nodes = 3) {
     for (size_t i : all) EXPECT_TRUE(included_exactly_once(sent, net.tx_hashes(i, net.head(i)))) << "node " << i;
     out.txs = sent.size();
     EXPECT_NE(net.log(0).find("clock: connected to the simulator"), std::string::npos);
+    EXPECT_NE(sim.stderr_text().find("robot 1's node) connected"), std::string::npos) << sim.stderr_text();
     EXPECT_EQ(sim.terminate(seconds(5)), 0) << sim.stderr_text();
     for (size_t i : all) EXPECT_EQ(net.stop(i), 0) << net.log(i);
 }

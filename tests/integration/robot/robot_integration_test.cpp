@@ -189,11 +189,22 @@ class RobotRun : public ::testing::Test {
     bool external_clock = false;
 
     void start_sim(uint32_t clock_clients) {
-        sim = std::make_unique<Process>(
-            std::vector<std::string>{SWARM_BIN_SIM, "--scenario", (dir.path() / "scenario.json").string(), "--port",
-                                     "0", "--truth-out", (dir.path() / "truth.csv").string(), "--clock-clients",
-                                     std::to_string(clock_clients)},
-            dir.path() / "sim.err");
+        std::vector<std::string> args{SWARM_BIN_SIM,
+                                      "--scenario",
+                                      (dir.path() / "scenario.json").string(),
+                                      "--port",
+                                      "0",
+                                      "--truth-out",
+                                      (dir.path() / "truth.csv").string(),
+                                      "--clock-clients",
+                                      std::to_string(clock_clients)};
+        // With a genesis the robots and nodes sign their Hello with the keys `swarm genesis` wrote; the W-MSR
+        // runs have no keys.
+        if (!chain_dir.empty())
+            args.insert(args.end(), {"--robot-addresses", (chain_dir / "robot-addresses.json").string()});
+        else
+            args.push_back("--no-auth");
+        sim = std::make_unique<Process>(args, dir.path() / "sim.err");
         auto line = sim->wait_line("listening ", Clock::now() + std::chrono::seconds(20));
         ASSERT_TRUE(line) << sim->stderr_text();
         sim_address = *line;
