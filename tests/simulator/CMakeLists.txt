@@ -16,26 +16,16 @@ swarm_test(NAME simulator_truth_test
     DEPS swarm::simulator::sim nlohmann_json::nlohmann_json
     TIMEOUT 60)
 
-# Integration: the server in-process and the real swarm-sim binary, on ephemeral loopback ports.
+# Integration: the server in-process and the real swarm-sim binary, on ephemeral loopback ports; attacks on the real
+# binary started with authentication (sim_attack_test.cpp, PROTOCOL.md "Authentication").
 swarm_test(NAME simulator_integration_test
-    SOURCES server_test.cpp sim_binary_test.cpp
+    SOURCES server_test.cpp sim_binary_test.cpp sim_attack_test.cpp
     DEPS swarm::simulator::sim swarm::simulator::protocol Threads::Threads
     LABELS integration
     TIMEOUT 180)
 if(TARGET simulator_integration_test)
     target_compile_definitions(simulator_integration_test PRIVATE SWARM_SIM_BINARY="$<TARGET_FILE:swarm-sim>")
     add_dependencies(simulator_integration_test swarm-sim)
-endif()
-
-# Attacks on the real swarm-sim binary started with authentication (PROTOCOL.md, "Authentication").
-swarm_test(NAME simulator_attack_test
-    SOURCES sim_attack_test.cpp
-    DEPS swarm::simulator::protocol swarm::simulator::world swarm::vm::crypto Threads::Threads
-    LABELS integration
-    TIMEOUT 240)
-if(TARGET simulator_attack_test)
-    target_compile_definitions(simulator_attack_test PRIVATE SWARM_SIM_BINARY="$<TARGET_FILE:swarm-sim>")
-    add_dependencies(simulator_attack_test swarm-sim)
 endif()
 
 # Benchmarks (not run by CTest; figures in simulator/README.md).

@@ -13,9 +13,7 @@ namespace swarm::sim::protocol {
 namespace {
 
 Hash nonce_of(uint8_t b) {
-    Hash h;
-    h.bytes.fill(b);
-    return h;
+    return Hash::from_view(bytes(32, b));
 }
 
 TEST(AuthTest, ASignatureProofRecoversItsSignerForItsNonceOnly) {
