@@ -5,3 +5,5 @@ swarm_test(NAME vm_abi_test
     DEPS swarm::vm::abi nlohmann_json::nlohmann_json
     TIMEOUT 120)
 swarm_test(NAME vm_abi_json_test SOURCES abi_json_test.cpp DEPS swarm::vm::abi_json TIMEOUT 60)
+# libFuzzer target (clang, -DSWARM_FUZZ=ON): type and signature parsers and every decoder, with round trips.
+swarm_fuzzer(NAME fuzz_abi SOURCES fuzz_abi.cpp DEPS swarm::vm::abi)
