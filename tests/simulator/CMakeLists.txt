@@ -8,7 +8,7 @@ swarm_test(NAME simulator_scenario_test
     DEPS swarm::simulator::scenario
     TIMEOUT 60)
 swarm_test(NAME simulator_protocol_test
-    SOURCES protocol_test.cpp
+    SOURCES protocol_test.cpp auth_test.cpp
     DEPS swarm::simulator::protocol swarm::simulator::world
     TIMEOUT 60)
 swarm_test(NAME simulator_truth_test
@@ -16,9 +16,10 @@ swarm_test(NAME simulator_truth_test
     DEPS swarm::simulator::sim nlohmann_json::nlohmann_json
     TIMEOUT 60)
 
-# Integration: the server in-process and the real swarm-sim binary, on ephemeral loopback ports.
+# Integration: the server in-process and the real swarm-sim binary, on ephemeral loopback ports; attacks on the real
+# binary started with authentication (sim_attack_test.cpp, PROTOCOL.md "Authentication").
 swarm_test(NAME simulator_integration_test
-    SOURCES server_test.cpp sim_binary_test.cpp
+    SOURCES server_test.cpp sim_binary_test.cpp sim_attack_test.cpp
     DEPS swarm::simulator::sim swarm::simulator::protocol Threads::Threads
     LABELS integration
     TIMEOUT 180)
